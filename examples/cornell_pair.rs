@@ -38,6 +38,7 @@ fn main() -> Result<()> {
             lights: scene.lights.clone(),
             objects: vec![ObjectPose::IDENTITY; r.objects().names.len()],
             cascades: Vec::new(),
+            illuminants: Default::default(),
         };
         frames.push(r.render(&inputs)?.pixels);
     }

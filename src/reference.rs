@@ -64,6 +64,7 @@ pub fn inputs_at(scenario: &Scenario, scene: &Scene, tick: u64) -> Option<FrameI
         // The path tracer has no cascades; a renderer given these inputs
         // snaps its own around the camera.
         cascades: Vec::new(),
+        illuminants: Default::default(),
     })
 }
 

@@ -37,6 +37,51 @@ pub struct FrameInputs {
     /// The LPV cascades snapped around the camera (`eyelight_lpv::LpvConfig::cascades_around`),
     /// finest first; empty: the renderer snaps them itself.
     pub cascades: Vec<Cascade>,
+    /// Which illuminant evidence the frame must carry besides its pixels
+    /// ([`HdrFrame::illuminants`]); each part costs GPU work, so the world
+    /// asks only for what the scenario's white balance reads.
+    pub illuminants: IlluminantRequest,
+}
+
+/// Which parts of [`FrameIlluminants`] a frame must carry (all off by
+/// default). A renderer that cannot make a requested part fails the frame
+/// with an error naming it; it never leaves it out silently.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct IlluminantRequest {
+    /// [`FrameIlluminants::eye_lpv`].
+    pub eye_lpv: bool,
+    /// [`FrameIlluminants::eye_cube`].
+    pub eye_cube: bool,
+    /// [`FrameIlluminants::surface_irradiance`].
+    pub surface_irradiance: bool,
+    /// [`FrameIlluminants::emitter_mask`].
+    pub emitter_mask: bool,
+}
+
+impl IlluminantRequest {
+    /// Whether anything is requested.
+    pub fn any(&self) -> bool {
+        self.eye_lpv || self.eye_cube || self.surface_irradiance || self.emitter_mask
+    }
+}
+
+/// Illuminant evidence that only a renderer has, for white balance in the
+/// 3D context; each part is `None` (empty) unless
+/// [`FrameInputs::illuminants`] requested it. Colours are linear Rec.709.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FrameIlluminants {
+    /// The irradiance at the eye over the hemisphere around the view
+    /// direction (lx per channel), from the LPV's spherical harmonics at
+    /// the eye position plus the direct light reaching the eye.
+    pub eye_lpv: Option<[f64; 3]>,
+    /// The same irradiance from a small cube map rendered at the eye.
+    pub eye_cube: Option<[f64; 3]>,
+    /// The irradiance before albedo (direct plus indirect, lx) averaged
+    /// over the visible lit surfaces.
+    pub surface_irradiance: Option<[f64; 3]>,
+    /// Per pixel (row-major, the frame's size): whether the pixel sees an
+    /// emissive surface; empty unless requested.
+    pub emitter_mask: Vec<bool>,
 }
 
 /// An HDR frame: linear Rec.709, cd/m², row-major, top row first.
@@ -47,6 +92,8 @@ pub struct HdrFrame {
     pub pixels: Vec<[f32; 3]>,
     /// What the renderer did (shadow layers, lights left unshadowed).
     pub report: FrameReport,
+    /// The illuminant evidence [`FrameInputs::illuminants`] requested.
+    pub illuminants: FrameIlluminants,
 }
 
 /// Renders frames of one scene at one size.
@@ -381,6 +428,12 @@ impl GpuRenderer {
 
 impl Renderer for GpuRenderer {
     fn render(&mut self, inputs: &FrameInputs) -> Result<HdrFrame> {
+        if inputs.illuminants.any() {
+            bail!(
+                "the GPU renderer cannot make the requested illuminant evidence {:?}",
+                inputs.illuminants
+            );
+        }
         if !inputs.objects.is_empty() {
             if inputs.objects.len() != self.objects.names.len() {
                 bail!(
@@ -477,6 +530,7 @@ impl Renderer for GpuRenderer {
             height,
             pixels,
             report,
+            illuminants: FrameIlluminants::default(),
         })
     }
 }

@@ -53,6 +53,7 @@ fn inputs(scene: &Scene, renderer: &GpuRenderer) -> FrameInputs {
         lights: scene.lights.clone(),
         objects: vec![ObjectPose::IDENTITY; renderer.objects().names.len()],
         cascades: Vec::new(),
+        illuminants: Default::default(),
     }
 }
 

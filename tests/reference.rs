@@ -58,6 +58,7 @@ fn the_reference_direct_term_matches_the_gpu_direct_light_on_every_scene() {
             lights: scene.lights.clone(),
             objects: vec![ObjectPose::IDENTITY; ObjectIndex::of(&scene).names.len()],
             cascades: Vec::new(),
+            illuminants: Default::default(),
         };
         let mut gpu = GpuRenderer::with_gi(&scene, W, H, None).unwrap();
         let g = gpu.render(&inputs).unwrap().pixels;
@@ -334,6 +335,7 @@ fn a_stand_in_glows_with_its_light_and_goes_dark_when_it_is_off() {
             lights,
             objects: vec![ObjectPose::IDENTITY; ObjectIndex::of(&scene).names.len()],
             cascades: Vec::new(),
+            illuminants: Default::default(),
         };
         let g = gpu.render(&inputs).unwrap().pixels;
         let mut r = reference_of(

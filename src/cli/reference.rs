@@ -110,6 +110,7 @@ fn frame(args: &ReferenceArgs) -> anyhow::Result<(Scene, FrameInputs, String)> {
             lights: scene.lights.clone(),
             objects: vec![ObjectPose::IDENTITY; ObjectIndex::of(&scene).names.len()],
             cascades: Vec::new(),
+            illuminants: Default::default(),
         };
         Ok((scene, inputs, format!("camera {n}")))
     }

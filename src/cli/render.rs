@@ -173,6 +173,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         lights: scene.lights.clone(),
         objects: vec![ObjectPose::IDENTITY; renderer.objects().names.len()],
         cascades: Vec::new(),
+        illuminants: Default::default(),
     };
     let t1 = Instant::now();
     let frame = renderer.render(&inputs)?;

@@ -464,6 +464,7 @@ fn frames(args: &SweepArgs) -> anyhow::Result<(Scene, Vec<(u64, FrameInputs)>)> 
             lights: scene.lights.clone(),
             objects: vec![ObjectPose::IDENTITY; ObjectIndex::of(&scene).names.len()],
             cascades: Vec::new(),
+            illuminants: Default::default(),
         };
         Ok((scene, vec![(0, inputs)]))
     }

@@ -24,6 +24,12 @@ pub struct FlatRenderer {
 
 impl Renderer for FlatRenderer {
     fn render(&mut self, inputs: &FrameInputs) -> Result<HdrFrame> {
+        if inputs.illuminants.any() {
+            anyhow::bail!(
+                "the flat renderer makes no illuminant evidence ({:?} requested)",
+                inputs.illuminants
+            );
+        }
         const ALBEDO: f32 = 0.5;
         let mut rgb = [0f32; 3];
         for l in &inputs.lights {
@@ -50,6 +56,7 @@ impl Renderer for FlatRenderer {
             height: self.height,
             pixels,
             report: FrameReport::default(),
+            illuminants: Default::default(),
         })
     }
 }
@@ -86,6 +93,7 @@ mod tests {
             }],
             objects: vec![],
             cascades: vec![],
+            illuminants: Default::default(),
         };
         let f = FlatRenderer {
             width: 2,

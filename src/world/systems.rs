@@ -103,6 +103,7 @@ pub fn extract_inputs(
             .collect(),
         objects: os.into_iter().map(|(_, o)| o.pose).collect(),
         cascades: snapped.cascades.clone(),
+        illuminants: Default::default(),
     });
 }
 
