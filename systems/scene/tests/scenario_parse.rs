@@ -5,8 +5,8 @@
 use std::path::{Path, PathBuf};
 
 use eyelight_scene::scenario::{
-    Scenario, ScenarioError, ADAPTATION_MODELS, DEFAULT_STEP_NS, TONEMAP_OPERATORS,
-    WHITE_BALANCE_ESTIMATORS,
+    Scenario, ScenarioError, ADAPTATION_MODELS, DEFAULT_STEP_NS, ESTIMATORS, RENDER_ESTIMATORS,
+    TONEMAP_OPERATORS, WHITE_BALANCE_ESTIMATORS,
 };
 use eyelight_scene::{load_gltf, LoadOptions};
 
@@ -218,4 +218,56 @@ fn stage_names_are_the_commands_lists() {
         WHITE_BALANCE_ESTIMATORS,
         &eyelight_whitebalance::ESTIMATORS[..]
     );
+    // A scenario may name every image-space estimator and every
+    // renderer-based one, nothing else.
+    let both: Vec<&str> = WHITE_BALANCE_ESTIMATORS
+        .iter()
+        .chain(RENDER_ESTIMATORS)
+        .copied()
+        .collect();
+    assert_eq!(ESTIMATORS, &both[..]);
+}
+
+#[test]
+fn white_balance_settings_default_for_old_files_and_read_every_new_field() {
+    // A file of before the 3D estimators: the defaults of the new fields.
+    let s = parse(
+        "(scene: \"s.gltf\", duration: 2.0, stages: (white_balance: (estimator: \"grey-world\")))",
+    )
+    .unwrap();
+    let wb = &s.stages.white_balance;
+    assert_eq!(wb.estimator.as_ref().unwrap().as_str(), "grey-world");
+    assert!(wb.mask_emitters);
+    assert_eq!(wb.order.as_str(), "balance-then-tonemap");
+    assert!(!wb.order.is_integrated());
+    // Every estimator name reads; the renderer-based ones say so.
+    for name in ESTIMATORS {
+        let text = format!(
+            "(scene: \"s.gltf\", duration: 2.0, stages: (white_balance: (estimator: \"{name}\", mask_emitters: false, order: \"integrated\")))"
+        );
+        let s = parse(&text).unwrap();
+        let wb = &s.stages.white_balance;
+        let e = wb.estimator.as_ref().unwrap();
+        assert_eq!(e.as_str(), *name);
+        assert_eq!(e.is_render_based(), RENDER_ESTIMATORS.contains(name));
+        assert!(!wb.mask_emitters);
+        assert!(wb.order.is_integrated());
+    }
+    // A bad order, a bad switch and an unknown field: one line naming the
+    // file and the field.
+    let text =
+        "(scene: \"s.gltf\", duration: 2.0,\n stages: (white_balance: (order: \"tonemap-first\")))";
+    let e = parse(text).unwrap_err().to_string();
+    assert!(e.starts_with("walk.ron:2:"), "{e}");
+    assert!(e.contains("order: unknown name 'tonemap-first'"), "{e}");
+    assert!(e.contains("balance-then-tonemap, integrated"), "{e}");
+    assert!(!e.contains('\n'), "{e}");
+    let text = "(scene: \"s.gltf\", duration: 2.0, stages: (white_balance: (mask_emitters: 1)))";
+    let e = parse(text).unwrap_err().to_string();
+    assert!(e.starts_with("walk.ron:1:"), "{e}");
+    assert!(e.contains("bool"), "{e}");
+    let text = "(scene: \"s.gltf\", duration: 2.0, stages: (white_balance: (mask: true)))";
+    let e = parse(text).unwrap_err().to_string();
+    assert!(e.contains("mask"), "{e}");
+    assert!(e.contains("mask_emitters"), "{e}");
 }

@@ -161,7 +161,11 @@ fn stages() -> impl Strategy<Value = Stages> {
     (
         0..ADAPTATION_MODELS.len(),
         0..TONEMAP_OPERATORS.len(),
-        prop::option::of(0..WHITE_BALANCE_ESTIMATORS.len()),
+        (
+            prop::option::of(0..ESTIMATORS.len()),
+            any::<bool>(),
+            0..WHITE_BALANCE_ORDERS.len(),
+        ),
         -20.0f64..20.0,
         (
             any::<bool>(),
@@ -174,7 +178,13 @@ fn stages() -> impl Strategy<Value = Stages> {
         ),
     )
         .prop_map(
-            |(m, o, e, ev, (gi, cascades, grid, iterations, occlusion, dampening, rsm_size))| {
+            |(
+                m,
+                o,
+                (e, mask_emitters, order),
+                ev,
+                (gi, cascades, grid, iterations, occlusion, dampening, rsm_size),
+            )| {
                 Stages {
                     renderer: RendererSettings {
                         gi: if gi { Gi::Lpv } else { Gi::Off },
@@ -193,8 +203,9 @@ fn stages() -> impl Strategy<Value = Stages> {
                         exposure_ev: ev,
                     },
                     white_balance: WhiteBalanceSettings {
-                        estimator: e
-                            .map(|i| EstimatorName::new(WHITE_BALANCE_ESTIMATORS[i]).unwrap()),
+                        estimator: e.map(|i| EstimatorName::new(ESTIMATORS[i]).unwrap()),
+                        mask_emitters,
+                        order: OrderName::new(WHITE_BALANCE_ORDERS[order]).unwrap(),
                     },
                 }
             },

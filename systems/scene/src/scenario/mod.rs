@@ -25,9 +25,9 @@ pub use camera::{Aim, CameraKey, CameraKeys, CameraPath, CameraPose};
 pub use lights::{Dimmer, LightTrack, Switch, Switches};
 pub use objects::{ObjectPose, ObjectTrack};
 pub use stages::{
-    AdaptationSettings, EstimatorName, Gi, ModelName, OperatorName, RendererSettings, Stages,
-    TonemapSettings, WhiteBalanceSettings, ADAPTATION_MODELS, TONEMAP_OPERATORS,
-    WHITE_BALANCE_ESTIMATORS,
+    AdaptationSettings, EstimatorName, Gi, ModelName, OperatorName, OrderName, RendererSettings,
+    Stages, TonemapSettings, WhiteBalanceSettings, ADAPTATION_MODELS, ESTIMATORS,
+    RENDER_ESTIMATORS, TONEMAP_OPERATORS, WHITE_BALANCE_ESTIMATORS, WHITE_BALANCE_ORDERS,
 };
 pub use time::{step_for_hz, Clock, Seconds, StepNs, DEFAULT_STEP_NS, MAX_TIME_NS, NS_PER_S};
 pub use track::{Animate, Interp, Key, Keys, MAX_KEYS};

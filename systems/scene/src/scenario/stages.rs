@@ -26,7 +26,7 @@ pub const TONEMAP_OPERATORS: &[&str] = &[
     "agx",
     "pbr-neutral",
 ];
-/// Illuminant estimators (`eyelight balance --estimator`).
+/// Image-space illuminant estimators (`eyelight balance --estimator`).
 pub const WHITE_BALANCE_ESTIMATORS: &[&str] = &[
     "grey-world",
     "white-patch",
@@ -35,6 +35,32 @@ pub const WHITE_BALANCE_ESTIMATORS: &[&str] = &[
     "grey-edge",
     "grey-edge-2",
 ];
+/// Illuminant estimators from the renderer's own evidence (white balance in
+/// the 3D context): the irradiance at the eye over the hemisphere it faces
+/// from the LPV (`eye-lpv`) or a cube map rendered at the eye (`eye-cube`),
+/// after Gruson, Ribardière & Cozot (Pacific Graphics 2013), and the
+/// irradiance before albedo over the visible lit surfaces
+/// (`surface-irradiance`), after Wilkie & Weidlich (EGSR 2009).
+pub const RENDER_ESTIMATORS: &[&str] = &["eye-lpv", "eye-cube", "surface-irradiance"];
+/// Every estimator a scenario may name: [`WHITE_BALANCE_ESTIMATORS`], then
+/// [`RENDER_ESTIMATORS`].
+pub const ESTIMATORS: &[&str] = &[
+    "grey-world",
+    "white-patch",
+    "shades-of-grey",
+    "general-grey-world",
+    "grey-edge",
+    "grey-edge-2",
+    "eye-lpv",
+    "eye-cube",
+    "surface-irradiance",
+];
+/// The orders of white balance and luminance measurement: `balance-then-tonemap`
+/// (the adaptation stimulus from the frame as rendered, the white balance
+/// applied before the operator) and `integrated` (the illuminant estimated,
+/// the frame chromatically adapted, and the luminance that the temporal
+/// adaptation and the operator see measured on the adapted frame).
+pub const WHITE_BALANCE_ORDERS: &[&str] = &["balance-then-tonemap", "integrated"];
 
 macro_rules! name_type {
     ($(#[$doc:meta])* $name:ident, $list:ident, $what:literal, $default:literal) => {
@@ -101,9 +127,30 @@ name_type!(
     OperatorName, TONEMAP_OPERATORS, "operator", "naka-rushton"
 );
 name_type!(
-    /// An illuminant estimator's name; default `shades-of-grey` (as `eyelight balance`).
-    EstimatorName, WHITE_BALANCE_ESTIMATORS, "estimator", "shades-of-grey"
+    /// An illuminant estimator's name, one of [`ESTIMATORS`]; default
+    /// `shades-of-grey` (as `eyelight balance`).
+    EstimatorName, ESTIMATORS, "estimator", "shades-of-grey"
 );
+name_type!(
+    /// The order of white balance and luminance measurement, one of
+    /// [`WHITE_BALANCE_ORDERS`]; default `balance-then-tonemap`.
+    OrderName, WHITE_BALANCE_ORDERS, "order", "balance-then-tonemap"
+);
+
+impl EstimatorName {
+    /// Whether the estimator reads the renderer's evidence
+    /// ([`RENDER_ESTIMATORS`]) rather than the frame's pixels.
+    pub fn is_render_based(&self) -> bool {
+        RENDER_ESTIMATORS.contains(&self.as_str())
+    }
+}
+
+impl OrderName {
+    /// Whether the order is `integrated`.
+    pub fn is_integrated(&self) -> bool {
+        self.as_str() == "integrated"
+    }
+}
 
 /// Global illumination of the renderer.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -208,15 +255,26 @@ impl Default for TonemapSettings {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct WhiteBalanceSettings {
-    /// The illuminant estimator (`eyelight balance --estimator`), or `None`
-    /// for no white balance; default `Some("shades-of-grey")`.
+    /// The illuminant estimator (one of [`ESTIMATORS`]: those of `eyelight
+    /// balance --estimator`, or one of [`RENDER_ESTIMATORS`]), or `None` for
+    /// no white balance; default `Some("shades-of-grey")`.
     pub estimator: Option<EstimatorName>,
+    /// Whether an image-space estimator leaves out the pixels the
+    /// renderer's emitter mask marks (a lamp's own colour is not the colour
+    /// of the light on the scene); default `true`. The renderer-based
+    /// estimators read no pixels and ignore it.
+    pub mask_emitters: bool,
+    /// The order of white balance and luminance measurement (one of
+    /// [`WHITE_BALANCE_ORDERS`]); default `balance-then-tonemap`.
+    pub order: OrderName,
 }
 
 impl Default for WhiteBalanceSettings {
     fn default() -> WhiteBalanceSettings {
         WhiteBalanceSettings {
             estimator: Some(EstimatorName::default()),
+            mask_emitters: true,
+            order: OrderName::default(),
         }
     }
 }
