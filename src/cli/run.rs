@@ -47,7 +47,8 @@ pub const DEFAULT_SCENARIO: &str = "assets/scenarios/corridor.ron";
 
 /// The columns of `stats.csv`, all deterministic: tick, time (s, exact from
 /// ns), whether the tick follows a cut, the HDR frame's photopic and
-/// scotopic log-averages and 1/50/99 % luminance percentiles (cd/m²), the
+/// scotopic log-averages and 1/50/99 % luminance percentiles (cd/m²; of
+/// the white-balanced frame in the scenario's `integrated` order), the
 /// adaptation luminances (cone cd/m², rod scotopic cd/m²), the white
 /// estimate and the displayed adapted white (CIE x, y), what the tick
 /// skipped (`-` for nothing, else `;`-separated: `white_balance` when the

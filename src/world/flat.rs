@@ -8,12 +8,17 @@
 //! colour (unit luminance, so `Y = L`). A vertical ramp (factor 0.5 at the
 //! top row to 1.5 at the bottom) gives the frame a spread of luminances.
 //! Object poses do not change the frame.
+//!
+//! Illuminant evidence: it draws no emitter, so an emitter mask it is asked
+//! for is all `false`; it models no light field around the eye and no
+//! separate irradiance pass, so it refuses a request for `eye_lpv`,
+//! `eye_cube` or `surface_irradiance`.
 
 use anyhow::Result;
 use eyelight_gpu::FrameReport;
 use eyelight_scene::LightKind;
 
-use crate::renderer::{FrameInputs, HdrFrame, Renderer};
+use crate::renderer::{FrameIlluminants, FrameInputs, HdrFrame, Renderer};
 
 /// The test renderer (see the module documentation).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -24,11 +29,17 @@ pub struct FlatRenderer {
 
 impl Renderer for FlatRenderer {
     fn render(&mut self, inputs: &FrameInputs) -> Result<HdrFrame> {
-        if inputs.illuminants.any() {
-            anyhow::bail!(
-                "the flat renderer makes no illuminant evidence ({:?} requested)",
-                inputs.illuminants
-            );
+        let req = inputs.illuminants;
+        for (asked, name) in [
+            (req.eye_lpv, "eye_lpv"),
+            (req.eye_cube, "eye_cube"),
+            (req.surface_irradiance, "surface_irradiance"),
+        ] {
+            if asked {
+                anyhow::bail!(
+                    "the flat renderer makes no {name} illuminant evidence (use a renderer that does, e.g. the GPU renderer)"
+                );
+            }
         }
         const ALBEDO: f32 = 0.5;
         let mut rgb = [0f32; 3];
@@ -56,7 +67,14 @@ impl Renderer for FlatRenderer {
             height: self.height,
             pixels,
             report: FrameReport::default(),
-            illuminants: Default::default(),
+            illuminants: FrameIlluminants {
+                emitter_mask: if req.emitter_mask {
+                    vec![false; w * h]
+                } else {
+                    Vec::new()
+                },
+                ..FrameIlluminants::default()
+            },
         })
     }
 }

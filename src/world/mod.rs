@@ -3,8 +3,10 @@
 //!
 //! Systems, in this order (a chain; ambiguity detection is an error):
 //! advance clock → animate → snap LPV cascades → extract frame inputs →
-//! render → measure → advance adaptation → advance white balance → display →
-//! digest. Writing outputs is done by the caller after each tick
+//! render → measure the illuminant → advance white balance → measure the
+//! luminance → advance adaptation → display → digest (the white balance
+//! comes first so that, in the integrated order, adaptation can meter the
+//! balanced frame; in the default order the two are independent). Writing outputs is done by the caller after each tick
 //! (`eyelight run`), from the resources the tick leaves.
 //!
 //! [`Walkthrough::save_state`] and [`Walkthrough::restore_state`] carry the
@@ -52,8 +54,9 @@ pub fn schedule() -> Schedule {
             systems::extract_inputs,
             systems::render,
             systems::measure,
-            systems::advance_adaptation,
             systems::advance_white_balance,
+            systems::measure_luminance,
+            systems::advance_adaptation,
             systems::display,
             systems::digest,
         )
@@ -111,8 +114,9 @@ impl Walkthrough {
             st.adaptation.model.as_str(),
             st.tonemap.operator.as_str(),
             st.tonemap.exposure_ev,
-            st.white_balance.estimator.as_ref().map(|e| e.as_str()),
+            &st.white_balance,
         )?;
+        let request = WhiteBalanceRequest(eye.request());
         let mut world = World::new();
         world.spawn((StableId::CAMERA, CameraState(scenario.camera_at(0, &scene))));
         for (i, l) in scene.lights.iter().enumerate() {
@@ -149,6 +153,7 @@ impl Walkthrough {
             objects,
         });
         world.insert_resource(CutNow::default());
+        world.insert_resource(request);
         world.insert_resource(Inputs::default());
         world.insert_resource(Rendered::default());
         world.insert_resource(Measured::default());

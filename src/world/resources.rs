@@ -6,7 +6,7 @@ use eyelight_scene::scenario::Scenario;
 use eyelight_scene::Scene;
 
 use super::visual::{Eye, Measurement};
-use crate::renderer::{FrameInputs, HdrFrame, ObjectIndex, Renderer};
+use crate::renderer::{FrameInputs, HdrFrame, IlluminantRequest, ObjectIndex, Renderer};
 
 /// The walkthrough's script and the scene it animates.
 #[derive(Resource)]
@@ -19,6 +19,11 @@ pub struct Script {
 /// Whether the current tick is the first after a camera cut (the eye snaps).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Resource)]
 pub struct CutNow(pub bool);
+
+/// The illuminant evidence every frame must carry: what the eye's
+/// estimator reads (fixed for a walkthrough).
+#[derive(Clone, Copy, Debug, Default, Resource)]
+pub struct WhiteBalanceRequest(pub IlluminantRequest);
 
 /// The frame inputs extracted this tick.
 #[derive(Debug, Default, Resource)]

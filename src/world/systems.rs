@@ -76,9 +76,11 @@ pub fn snap_cascades(
 }
 
 /// 3. Extract the frame inputs: plain data, in stable-id order; lights that
-///    are off (intensity 0) are left out.
+///    are off (intensity 0) are left out; the illuminant evidence requested
+///    is what the eye's estimator reads ([`visual::Eye::request`]).
 pub fn extract_inputs(
     snapped: Res<SnappedCascades>,
+    request: Res<WhiteBalanceRequest>,
     camera: Query<&CameraState>,
     lights: Query<(&StableId, &LightState)>,
     objects: Query<(&StableId, &ObjectState)>,
@@ -103,7 +105,7 @@ pub fn extract_inputs(
             .collect(),
         objects: os.into_iter().map(|(_, o)| o.pose).collect(),
         cascades: snapped.cascades.clone(),
-        illuminants: Default::default(),
+        illuminants: request.0,
     });
 }
 
@@ -127,7 +129,7 @@ pub fn render(
     timings.render_s = t0.elapsed().as_secs_f64();
 }
 
-/// 5. Measure the frame: luminance statistics, stimulus, illuminant.
+/// 5. Measure the frame's illuminant.
 pub fn measure(
     frame: Res<Rendered>,
     mut eye: NonSendMut<EyeSlot>,
@@ -140,30 +142,14 @@ pub fn measure(
     }
     let Some(f) = &frame.0 else { return };
     let t0 = Instant::now();
-    match visual::measure(&mut eye.0, f.width, f.height, &f.pixels) {
+    match visual::measure(&mut eye.0, f) {
         Ok(m) => out.0 = Some(m),
         Err(e) => err.0 = Some(e.context("measure")),
     }
     timings.measure_s = t0.elapsed().as_secs_f64();
 }
 
-/// 6. Advance adaptation one tick to the measured stimulus.
-pub fn advance_adaptation(
-    clock: Res<SimClock>,
-    cut: Res<CutNow>,
-    m: Res<Measured>,
-    mut eye: NonSendMut<EyeSlot>,
-    err: Res<TickError>,
-) {
-    if err.0.is_some() {
-        return;
-    }
-    if let Some(m) = &m.0 {
-        eye.0.adapt(m, clock.dt_s(), cut.0);
-    }
-}
-
-/// 7. Advance the temporal white balance one tick to the measured white.
+/// 6. Advance the temporal white balance one tick to the measured white.
 pub fn advance_white_balance(
     clock: Res<SimClock>,
     cut: Res<CutNow>,
@@ -179,7 +165,45 @@ pub fn advance_white_balance(
     }
 }
 
-/// 8. Display: white balance and tone mapping with the adapted state, to an
+/// 7. Measure the frame's luminance statistics and the adaptation stimulus
+///    (of the white-balanced frame in the integrated order).
+pub fn measure_luminance(
+    frame: Res<Rendered>,
+    mut eye: NonSendMut<EyeSlot>,
+    mut out: ResMut<Measured>,
+    mut timings: ResMut<Timings>,
+    mut err: ResMut<TickError>,
+) {
+    if err.0.is_some() {
+        return;
+    }
+    let (Some(f), Some(m)) = (&frame.0, &mut out.0) else {
+        return;
+    };
+    let t0 = Instant::now();
+    if let Err(e) = visual::measure_luminance(&mut eye.0, f, m) {
+        err.0 = Some(e.context("measure"));
+    }
+    timings.measure_s += t0.elapsed().as_secs_f64();
+}
+
+/// 8. Advance adaptation one tick to the measured stimulus.
+pub fn advance_adaptation(
+    clock: Res<SimClock>,
+    cut: Res<CutNow>,
+    m: Res<Measured>,
+    mut eye: NonSendMut<EyeSlot>,
+    err: Res<TickError>,
+) {
+    if err.0.is_some() {
+        return;
+    }
+    if let Some(m) = &m.0 {
+        eye.0.adapt(m, clock.dt_s(), cut.0);
+    }
+}
+
+/// 9. Display: white balance and tone mapping with the adapted state, to an
 ///    8-bit sRGB frame.
 pub fn display(
     frame: Res<Rendered>,
@@ -206,7 +230,7 @@ pub fn display(
     timings.display_s = t0.elapsed().as_secs_f64();
 }
 
-/// 9. Digest the simulation state and the world state (see [`super::digest`]).
+/// 10. Digest the simulation state and the world state (see [`super::digest`]).
 pub fn digest(
     clock: Res<SimClock>,
     camera: Query<(&StableId, &CameraState)>,

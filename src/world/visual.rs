@@ -4,20 +4,39 @@
 //! systems never name those crates' types.
 //!
 //! Per tick, as `eyelight sequence` does for an image sequence:
-//! 1. [`measure`]: the HDR frame's luminance statistics (photopic and
-//!    scotopic log-averages, histogram metering 10-90 %) give the adaptation
-//!    stimulus, and the illuminant estimator gives the white estimate;
-//! 2. [`Eye::adapt`]: the adaptation model advances by one tick `dt` to the
-//!    stimulus (the first tick starts adapted; a cut snaps);
-//! 3. [`Eye::balance`]: the temporal white balance advances to the estimate
+//! 1. [`measure`]: the illuminant estimate of the frame (see [`Eye::new`]
+//!    for the estimators);
+//! 2. [`Eye::balance`]: the temporal white balance advances to the estimate
 //!    (first tick adapted to it, or to D65 when the estimator fell back);
-//! 4. [`Eye::display`]: the white-balance correction (adapted white → D65)
+//! 3. [`measure_luminance`]: the luminance statistics (photopic and scotopic
+//!    log-averages, histogram metering 10-90 %) that give the adaptation
+//!    stimulus — of the frame as rendered in the default order
+//!    (`balance-then-tonemap`), of the frame after the white-balance
+//!    correction in the `integrated` order;
+//! 4. [`Eye::adapt`]: the adaptation model advances by one tick `dt` to the
+//!    stimulus (the first tick starts adapted; a cut snaps);
+//! 5. [`Eye::display`]: the white-balance correction (adapted white → D65)
 //!    is applied to the scene frame, which the operator then tone maps with
 //!    the adaptation state; the result is quantised to 8-bit sRGB.
+//!
+//! The two orders. The default follows `eyelight sequence`: adaptation
+//! meters the frame as rendered, and only the operator sees the balanced
+//! frame. The `integrated` order is the one of a visual system that adapts
+//! chromatically before it adapts in luminance (von Kries 1902; the cone
+//! gains come first, as in CIECAM02's chromatic adaptation, Moroney et al.
+//! 2002, before its luminance adaptation): estimate the illuminant, adapt
+//! the frame to it, and let both the temporal adaptation and the operator
+//! read the luminance of the adapted frame. Under a neutral (D65) light the
+//! correction is the identity and the two orders agree; under a coloured
+//! light the correction moves the luminance of coloured surfaces (a red
+//! wall under orange light is darker once the orange is taken out), and the
+//! orders differ.
 
 use anyhow::{Context, Result};
 
 use super::snapshot::{Dec, Enc};
+use crate::renderer::{HdrFrame, IlluminantRequest};
+use eyelight_scene::scenario::WhiteBalanceSettings;
 
 use eyelight_adapt::{Adapter, ModelKind, PercentileFilter, Stimulus};
 use eyelight_hdr::{luminance_stats, LuminanceStats, StatsOptions};
@@ -43,7 +62,8 @@ pub struct Measurement {
     /// The estimated illuminant's chromaticity (CIE 1931 x, y); NaN
     /// without white balance.
     pub white_estimate: [f64; 2],
-    stimulus: Stimulus,
+    /// `None` until [`measure_luminance`] ran.
+    stimulus: Option<Stimulus>,
     estimate: Option<Estimate>,
 }
 
@@ -57,36 +77,110 @@ pub struct EyeReadout {
     pub white: [f64; 2],
 }
 
-/// Measure an HDR frame (linear Rec.709, cd/m², `width × height` pixels)
-/// with the illuminant estimator `eye` uses.
-pub fn measure(eye: &mut Eye, width: u32, height: u32, pixels: &[[f32; 3]]) -> Result<Measurement> {
-    let stats: LuminanceStats = luminance_stats(pixels, StatsOptions::default());
-    let scotopic = scotopic_log_average(pixels, stats.delta);
-    let stimulus =
-        Stimulus::from_luminance_stats(&stats, Some(scotopic), PercentileFilter::default());
-    let estimate = match &eye.estimator {
-        Some(est) => {
-            let view = ImageView::new(width as usize, height as usize, pixels)
+/// Where the eye's illuminant estimate comes from.
+#[derive(Clone, Debug)]
+enum Source {
+    /// An image-space estimator on the frame's pixels (van de Weijer, Gevers
+    /// & Gijsenij 2007), without the pixels of the renderer's emitter mask
+    /// when `masked`.
+    Image { estimator: Estimator, masked: bool },
+    /// The irradiance at the eye from the LPV (Gruson, Ribardière & Cozot,
+    /// Pacific Graphics 2013): [`crate::renderer::FrameIlluminants::eye_lpv`].
+    EyeLpv,
+    /// The same from a cube map at the eye:
+    /// [`crate::renderer::FrameIlluminants::eye_cube`].
+    EyeCube,
+    /// The irradiance before albedo over the lit surfaces (after Wilkie &
+    /// Weidlich, EGSR 2009):
+    /// [`crate::renderer::FrameIlluminants::surface_irradiance`].
+    SurfaceIrradiance,
+}
+
+/// The illuminant estimate of an HDR frame with the estimator `eye` uses
+/// (`None` without white balance); the luminance fields stay NaN until
+/// [`measure_luminance`]. A renderer-based estimate is the chromaticity of
+/// the renderer's RGB irradiance (`Estimate::from_rgb`: its fallbacks for
+/// a black or one-channel irradiance apply). Errors: the frame's size does
+/// not match its pixels, or the renderer left out evidence the estimator
+/// reads (the world requested it: [`Eye::request`]).
+pub fn measure(eye: &mut Eye, frame: &HdrFrame) -> Result<Measurement> {
+    let (width, height, pixels) = (frame.width, frame.height, &frame.pixels[..]);
+    let ev = &frame.illuminants;
+    let evidence = |part: Option<[f64; 3]>, name: &str| {
+        part.map(|rgb| Estimate::from_rgb(rgb, 1, 1))
+            .with_context(|| format!("the renderer gave no {name} irradiance"))
+    };
+    let estimate = match &eye.source {
+        Some(Source::Image { estimator, masked }) => {
+            let mut view = ImageView::new(width as usize, height as usize, pixels)
                 .context("frame size does not match its pixels")?;
+            if *masked {
+                let mask = &ev.emitter_mask;
+                if mask.len() != pixels.len() {
+                    anyhow::bail!(
+                        "the renderer's emitter mask has {} entries for {} pixels",
+                        mask.len(),
+                        pixels.len()
+                    );
+                }
+                view = view
+                    .with_exclusion(mask)
+                    .context("the renderer's emitter mask")?;
+            }
             Some(
-                estimate(&view, est, &EstimateOptions::default(), &mut eye.scratch)
-                    .context("illuminant estimate")?,
+                estimate(
+                    &view,
+                    estimator,
+                    &EstimateOptions::default(),
+                    &mut eye.scratch,
+                )
+                .context("illuminant estimate")?,
             )
+        }
+        Some(Source::EyeLpv) => Some(evidence(ev.eye_lpv, "eye_lpv")?),
+        Some(Source::EyeCube) => Some(evidence(ev.eye_cube, "eye_cube")?),
+        Some(Source::SurfaceIrradiance) => {
+            Some(evidence(ev.surface_irradiance, "surface_irradiance")?)
         }
         None => None,
     };
     Ok(Measurement {
-        log_average: stats.log_average,
-        scotopic,
-        p01: stats.percentile(1.0),
-        p50: stats.percentile(50.0),
-        p99: stats.percentile(99.0),
+        log_average: f64::NAN,
+        scotopic: f64::NAN,
+        p01: f64::NAN,
+        p50: f64::NAN,
+        p99: f64::NAN,
         white_estimate: estimate
             .as_ref()
             .map_or([f64::NAN; 2], |e| [e.xy.x, e.xy.y]),
-        stimulus,
+        stimulus: None,
         estimate,
     })
+}
+
+/// The luminance statistics of the frame `m` measured, and the stimulus
+/// adaptation follows: of the frame as rendered, or in the `integrated`
+/// order of the frame after the current white-balance correction (call
+/// after [`Eye::balance`]).
+pub fn measure_luminance(eye: &mut Eye, frame: &HdrFrame, m: &mut Measurement) -> Result<()> {
+    let pixels: &[[f32; 3]] = if eye.integrated && eye.correct_into_balanced(&frame.pixels)? {
+        &eye.balanced
+    } else {
+        &frame.pixels
+    };
+    let stats: LuminanceStats = luminance_stats(pixels, StatsOptions::default());
+    let scotopic = scotopic_log_average(pixels, stats.delta);
+    m.stimulus = Some(Stimulus::from_luminance_stats(
+        &stats,
+        Some(scotopic),
+        PercentileFilter::default(),
+    ));
+    m.log_average = stats.log_average;
+    m.scotopic = scotopic;
+    m.p01 = stats.percentile(1.0);
+    m.p50 = stats.percentile(50.0);
+    m.p99 = stats.percentile(99.0);
+    Ok(())
 }
 
 /// Adaptation, white balance and tone mapping of one observer.
@@ -94,7 +188,9 @@ pub struct Eye {
     kind: ModelKind,
     adapter: Option<Adapter>,
     /// `None`: no white balance (the scenario's estimator is `None`).
-    estimator: Option<Estimator>,
+    source: Option<Source>,
+    /// The `integrated` order (see the module documentation).
+    integrated: bool,
     scratch: Scratch,
     wb_params: TemporalParams,
     wb: Option<WhiteBalanceState>,
@@ -106,32 +202,44 @@ pub struct Eye {
 
 impl Eye {
     /// An eye with adaptation model `model`, operator `operator` (default
-    /// parameters) and illuminant estimator `estimator`, by their registry
-    /// names (the scenario's `stages`); `exposure_ev` is the operator's
-    /// exposure compensation (the frame times `2^EV` before tone mapping;
-    /// adaptation follows the frame as rendered).
+    /// parameters) and the white balance `wb`, by their registry names (the
+    /// scenario's `stages`); `exposure_ev` is the operator's exposure
+    /// compensation (the frame times `2^EV` before tone mapping; adaptation
+    /// follows the frame as rendered, or as balanced in the integrated
+    /// order).
+    ///
+    /// The estimators: the image-space ones of `eyelight balance` with
+    /// their default parameters (on the frame's pixels, without those the
+    /// renderer's emitter mask marks when `wb.mask_emitters`), and the
+    /// renderer-based `eye-lpv`, `eye-cube` and `surface-irradiance`, which
+    /// read the frame's [`crate::renderer::FrameIlluminants`].
     pub fn new(
         model: &str,
         operator: &str,
         exposure_ev: f64,
-        estimator: Option<&str>,
+        wb: &WhiteBalanceSettings,
     ) -> Result<Eye> {
         let kind: ModelKind = model
             .parse()
             .with_context(|| format!("adaptation model '{model}'"))?;
         let op = build(operator, &OperatorParams::default())
             .with_context(|| format!("tone-mapping operator '{operator}'"))?;
-        let estimator = match estimator {
-            Some(name) => Some(
-                Estimator::from_name(name, None, None, None)
-                    .with_context(|| format!("white-balance estimator '{name}'"))?,
-            ),
+        let source = match wb.estimator.as_ref().map(|e| e.as_str()) {
             None => None,
+            Some("eye-lpv") => Some(Source::EyeLpv),
+            Some("eye-cube") => Some(Source::EyeCube),
+            Some("surface-irradiance") => Some(Source::SurfaceIrradiance),
+            Some(name) => Some(Source::Image {
+                estimator: Estimator::from_name(name, None, None, None)
+                    .with_context(|| format!("white-balance estimator '{name}'"))?,
+                masked: wb.mask_emitters,
+            }),
         };
         Ok(Eye {
             kind,
             adapter: None,
-            estimator,
+            source,
+            integrated: wb.order.is_integrated(),
             scratch: Scratch::default(),
             wb_params: TemporalParams::default(),
             wb: None,
@@ -151,7 +259,7 @@ impl Eye {
     /// Advance adaptation by `dt_s` seconds to the measured stimulus; the
     /// first call, or `cut`, adapts completely.
     pub fn adapt(&mut self, m: &Measurement, dt_s: f64, cut: bool) {
-        let s = &m.stimulus;
+        let Some(s) = &m.stimulus else { return };
         self.adapter = Some(match self.adapter.take() {
             None => Adapter::new(self.kind, s),
             Some(a) if cut => a.cut(s),
@@ -182,12 +290,9 @@ impl Eye {
         height: u32,
         pixels: &[[f32; 3]],
     ) -> Result<Vec<[u8; 3]>> {
-        self.balanced.clear();
-        self.balanced.extend_from_slice(pixels);
-        if let Some(wb) = &self.wb {
-            let d65 = eyelight_color::white::D65.to_xyz()?;
-            let c = wb.correction(d65, &eyelight_color::ChromaticAdaptation::default());
-            apply(&c.matrix_f32, &mut self.balanced);
+        if !self.correct_into_balanced(pixels)? {
+            self.balanced.clear();
+            self.balanced.extend_from_slice(pixels);
         }
         let frame = Frame::new(width as usize, height as usize, &self.balanced)
             .context("frame size does not match its pixels")?;
@@ -202,9 +307,40 @@ impl Eye {
             .collect())
     }
 
+    /// `pixels` after the current white-balance correction (adapted white
+    /// → D65, the von Kries transform of `eyelight_color::ChromaticAdaptation`'s
+    /// default CAT) in [`Eye`]'s kept buffer; `false` (buffer untouched)
+    /// before the white balance has a state.
+    fn correct_into_balanced(&mut self, pixels: &[[f32; 3]]) -> Result<bool> {
+        let Some(wb) = &self.wb else {
+            return Ok(false);
+        };
+        let d65 = eyelight_color::white::D65.to_xyz()?;
+        let c = wb.correction(d65, &eyelight_color::ChromaticAdaptation::default());
+        self.balanced.clear();
+        self.balanced.extend_from_slice(pixels);
+        apply(&c.matrix_f32, &mut self.balanced);
+        Ok(true)
+    }
+
     /// Whether the eye white-balances (the scenario names an estimator).
     pub fn balances(&self) -> bool {
-        self.estimator.is_some()
+        self.source.is_some()
+    }
+
+    /// The illuminant evidence the eye's estimator reads, for the frame
+    /// inputs: the emitter mask for a masked image-space estimator, the
+    /// one irradiance a renderer-based estimator reads, nothing else.
+    pub fn request(&self) -> IlluminantRequest {
+        let mut r = IlluminantRequest::default();
+        match &self.source {
+            None => {}
+            Some(Source::Image { masked, .. }) => r.emitter_mask = *masked,
+            Some(Source::EyeLpv) => r.eye_lpv = true,
+            Some(Source::EyeCube) => r.eye_cube = true,
+            Some(Source::SurfaceIrradiance) => r.surface_irradiance = true,
+        }
+        r
     }
 
     /// The readout for `stats.csv` (NaN before the first tick).
@@ -304,7 +440,7 @@ impl Eye {
         let a = self.adapter.as_ref()?;
         Some(PlotSample(eyelight_adapt::Sample {
             t_ns,
-            stimulus: m.stimulus.photopic,
+            stimulus: m.stimulus.as_ref()?.photopic,
             readout: a.readout(),
         }))
     }
