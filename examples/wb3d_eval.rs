@@ -2,10 +2,12 @@
 //! against the colour of the light that reaches the eye, for BENCHMARKS.md:
 //!
 //! ```text
-//! cargo run --profile test --example wb3d_eval -- [SPP] [EYE_SAMPLES] [one|full]
+//! cargo run --profile test --example wb3d_eval -- [SPP] [EYE_SAMPLES] [one|full] [OUT] [HZ]
 //! ```
 //!
-//! (defaults 256, 4096, one: the eye-centred estimate's bounces). Scenarios: orange_room (a white room under a
+//! (defaults 256, 4096, one: the eye-centred estimate's bounces; OUT
+//! `docs/images`, where the plots and the picture go; HZ 10, the clock of
+//! the walkthrough replays). Scenarios: orange_room (a white room under a
 //! lamp that turns from 6500 K to 2000 K at 2 s), atrium (sun and sky,
 //! red, green and blue drapes), cornell (a warm spot light in a red/green
 //! box), bedroom (a lamp and the moon; the lamp goes off at 4 s), corridor
@@ -39,24 +41,66 @@
 //! one includes its own render). The errors are deterministic: the program
 //! recomputes the first frame's estimates on a one-thread pool and checks
 //! the bits.
+//!
+//! The walkthrough's own estimators, as the GPU renderer gives them
+//! (`GpuRenderer`, the scenario's LPV settings, [`GPU_SIZE`]), on the same
+//! frames against the same truth (a): `eye-lpv`, `eye-cube` and
+//! `surface-irradiance` (the renderer's [`FrameIlluminants`]), and grey
+//! world, shades of grey and white patch on the GPU frame, whole and
+//! without the pixels of the renderer's emitter mask. Cost of a renderer
+//! part: the frame's render time with that part requested minus without
+//! (each the fastest of [`TIMING_REPEATS`]).
+//!
+//! Then each scenario is replayed as a walkthrough (`eyelight::world`) at
+//! HZ ticks per second: the GPU frames of every tick rendered once with all
+//! the evidence, and one walkthrough per estimator of [`WALKS`] reading
+//! them (the frames are the same for every estimator: the simulation does
+//! not depend on the eye). Per estimator: the chromaticity change of the
+//! displayed (adapted) white per second, `|Δxy| / Δt` between consecutive
+//! ticks (CIE 1931 xy; ticks after a camera cut, where the eye snaps on
+//! purpose, left out), median and largest over every tick of every
+//! scenario; and the integrated order against the default for `eye-cube`:
+//! the relative difference of the cone adaptation luminance, median and
+//! largest per scenario. Written to OUT: `wb3d_errors.png` (the angular
+//! error of each estimator per frame), `wb3d_white.png` (the displayed
+//! white's x over the atrium's walkthrough per estimator) and
+//! `wb3d_side_by_side.png` (the display frame of [`PICTURE`] under no
+//! correction, grey world, eye-centred and render-based white balance).
+//! The GPU frames and the replays are checked to give the same bits twice.
+//!
+//! A renderer part the GPU renderer refuses (before it made them) is named
+//! in the output, and its rows are marked "not available".
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::rc::Rc;
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
+use eyelight::plot::{Canvas, Marks, Plot, Rgb, Series};
 use eyelight::reference::{inputs_at, posed_scene, reference_of};
-use eyelight::renderer::FrameInputs;
+use eyelight::renderer::{
+    gi_settings_of, FrameIlluminants, FrameInputs, GpuRenderer, HdrFrame, IlluminantRequest,
+    Renderer,
+};
+use eyelight::world::Walkthrough;
 use eyelight_reference::eye::{emitter_mask, eye_irradiance_with};
 use eyelight_reference::trace::Tracer;
 use eyelight_reference::{neutral_view_estimate, Bounces, Emitters, Options};
+use eyelight_scene::scenario::{EstimatorName, OrderName, Scenario};
 use eyelight_scene::Scene;
 use eyelight_whitebalance::{estimate, Estimate, EstimateOptions, Estimator, ImageView, Scratch};
 use glam::Vec3;
 
 const SIZE: (u32, u32) = (96, 54);
+/// The GPU frames' size (the scenarios' 16:9).
+const GPU_SIZE: (u32, u32) = (160, 90);
 const TRUTH_SAMPLES: u32 = 65536;
 const SCENARIOS: [&str; 5] = ["orange_room", "atrium", "cornell", "bedroom", "corridor"];
 const FRACTIONS: [f64; 4] = [0.025, 0.1, 0.5, 0.9];
+/// Renders per timing; the fastest counts.
+const TIMING_REPEATS: usize = 3;
+/// The scenario and the fraction of its length of the side-by-side picture.
+const PICTURE: (&str, f64) = ("atrium", 0.5);
 const NAMES: [&str; 8] = [
     "grey world",
     "shades of grey (p = 6)",
@@ -67,6 +111,127 @@ const NAMES: [&str; 8] = [
     "eye-centred (irradiance at the eye)",
     "render-based (neutral materials)",
 ];
+/// The walkthrough's estimators on the GPU frames.
+const GPU_NAMES: [&str; 9] = [
+    "GPU frame: grey world",
+    "GPU frame: shades of grey",
+    "GPU frame: white patch",
+    "GPU frame: grey world, renderer's mask",
+    "GPU frame: shades of grey, renderer's mask",
+    "GPU frame: white patch, renderer's mask",
+    "eye-lpv (LPV at the eye)",
+    "eye-cube (cube map at the eye)",
+    "surface-irradiance (before albedo)",
+];
+/// The renderer part each of [`GPU_NAMES`] reads.
+const GPU_PARTS: [Part; 9] = [
+    Part::None,
+    Part::None,
+    Part::None,
+    Part::Mask,
+    Part::Mask,
+    Part::Mask,
+    Part::EyeLpv,
+    Part::EyeCube,
+    Part::Surface,
+];
+/// The walkthrough replays: label, scenario estimator (`None`: no white
+/// balance), `mask_emitters`.
+const WALKS: [(&str, Option<&str>, bool); 11] = [
+    ("no correction", None, false),
+    ("grey world", Some("grey-world"), false),
+    ("grey world, masked", Some("grey-world"), true),
+    ("shades of grey, masked", Some("shades-of-grey"), true),
+    ("white patch, masked", Some("white-patch"), true),
+    (
+        "general grey world, masked",
+        Some("general-grey-world"),
+        true,
+    ),
+    ("grey edge, masked", Some("grey-edge"), true),
+    ("grey edge 2, masked", Some("grey-edge-2"), true),
+    ("eye-lpv", Some("eye-lpv"), false),
+    ("eye-cube", Some("eye-cube"), false),
+    ("surface-irradiance", Some("surface-irradiance"), false),
+];
+/// The side-by-side picture's panels: indices into [`WALKS`].
+const PANELS: [(usize, &str); 4] = [
+    (0, "NO CORRECTION"),
+    (1, "GREY WORLD"),
+    (9, "EYE-CENTRED (CUBE)"),
+    (10, "RENDER-BASED (IRRADIANCE)"),
+];
+
+/// A part of [`FrameIlluminants`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Part {
+    None,
+    Mask,
+    EyeLpv,
+    EyeCube,
+    Surface,
+}
+
+impl Part {
+    const ALL: [Part; 4] = [Part::Mask, Part::EyeLpv, Part::EyeCube, Part::Surface];
+
+    fn request(self) -> IlluminantRequest {
+        let mut r = IlluminantRequest::default();
+        match self {
+            Part::None => {}
+            Part::Mask => r.emitter_mask = true,
+            Part::EyeLpv => r.eye_lpv = true,
+            Part::EyeCube => r.eye_cube = true,
+            Part::Surface => r.surface_irradiance = true,
+        }
+        r
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Part::None => "none",
+            Part::Mask => "emitter_mask",
+            Part::EyeLpv => "eye_lpv",
+            Part::EyeCube => "eye_cube",
+            Part::Surface => "surface_irradiance",
+        }
+    }
+
+    /// The part a scenario estimator reads.
+    fn of_walk(estimator: Option<&str>, masked: bool) -> Part {
+        match estimator {
+            None => Part::None,
+            Some("eye-lpv") => Part::EyeLpv,
+            Some("eye-cube") => Part::EyeCube,
+            Some("surface-irradiance") => Part::Surface,
+            Some(_) if masked => Part::Mask,
+            Some(_) => Part::None,
+        }
+    }
+}
+
+/// Which parts the GPU renderer makes: `Ok` or its refusal.
+struct Available(Vec<(Part, std::result::Result<(), String>)>);
+
+impl Available {
+    fn has(&self, p: Part) -> bool {
+        p == Part::None || self.0.iter().any(|(q, r)| *q == p && r.is_ok())
+    }
+
+    fn request(&self) -> IlluminantRequest {
+        let mut r = IlluminantRequest::default();
+        for (p, ok) in &self.0 {
+            if ok.is_ok() {
+                let q = p.request();
+                r.emitter_mask |= q.emitter_mask;
+                r.eye_lpv |= q.eye_lpv;
+                r.eye_cube |= q.eye_cube;
+                r.surface_irradiance |= q.surface_irradiance;
+            }
+        }
+        r
+    }
+}
 
 /// Angle in degrees between two RGB vectors.
 fn angle(a: [f64; 3], b: [f64; 3]) -> f64 {
@@ -81,7 +246,8 @@ fn rgb(e: &Estimate) -> [f64; 3] {
 }
 
 /// One frame's estimates (RGB, any scale) in [`NAMES`] order, their costs
-/// in ms, and the two truths.
+/// in ms, and the two truths; then the GPU estimates in [`GPU_NAMES`] order
+/// (`None`: the part is not available).
 struct Frame {
     label: String,
     estimates: [[f64; 3]; 8],
@@ -89,6 +255,11 @@ struct Frame {
     mask_ms: f64,
     eye_truth: [f64; 3],
     lamp: Option<[f64; 3]>,
+    gpu: [Option<[f64; 3]>; 9],
+    /// GPU render time without evidence, then the extra of each of
+    /// [`Part::ALL`], ms.
+    gpu_base_ms: f64,
+    gpu_part_ms: [Option<f64>; 4],
 }
 
 fn evaluate(
@@ -111,11 +282,7 @@ fn evaluate(
     let view = ImageView::new(w as usize, h as usize, &frame)?;
     let mut scratch = Scratch::default();
     let opts = EstimateOptions::default();
-    let image_space = [
-        Estimator::GreyWorld,
-        Estimator::from_name("shades-of-grey", Some(6.0), None, None)?,
-        Estimator::from_name("white-patch", None, None, None)?,
-    ];
+    let image_space = image_space_estimators()?;
     let posed = posed_scene(scene, inputs);
     let t = Instant::now();
     let tracer = Tracer::new(&posed, &inputs.lights, Bounces::One, Emitters::StandIns);
@@ -156,10 +323,207 @@ fn evaluate(
         mask_ms,
         eye_truth: truth.irradiance,
         lamp,
+        gpu: [None; 9],
+        gpu_base_ms: f64::NAN,
+        gpu_part_ms: [None; 4],
     })
 }
 
+/// Grey world, shades of grey (p = 6), white patch (99th percentile).
+fn image_space_estimators() -> Result<[Estimator; 3]> {
+    Ok([
+        Estimator::GreyWorld,
+        Estimator::from_name("shades-of-grey", Some(6.0), None, None)?,
+        Estimator::from_name("white-patch", None, None, None)?,
+    ])
+}
+
+/// A GPU renderer for `scenario` at [`GPU_SIZE`] with its LPV settings.
+fn gpu_renderer(scenario: &Scenario, scene: &Scene) -> Result<GpuRenderer> {
+    let (w, h) = GPU_SIZE;
+    GpuRenderer::with_gi(scene, w, h, gi_settings_of(&scenario.stages.renderer))
+        .context("the GPU renderer")
+}
+
+fn render_with(
+    r: &mut GpuRenderer,
+    inputs: &FrameInputs,
+    req: IlluminantRequest,
+) -> Result<HdrFrame> {
+    let mut i = inputs.clone();
+    i.illuminants = req;
+    r.render(&i)
+}
+
+/// The fastest of [`TIMING_REPEATS`] renders with `req`, ms.
+fn time_render(r: &mut GpuRenderer, inputs: &FrameInputs, req: IlluminantRequest) -> Result<f64> {
+    let mut best = f64::INFINITY;
+    for _ in 0..TIMING_REPEATS {
+        let t = Instant::now();
+        render_with(r, inputs, req)?;
+        best = best.min(t.elapsed().as_secs_f64() * 1e3);
+    }
+    Ok(best)
+}
+
+/// Which parts the renderer makes, probed on `inputs`.
+fn probe(r: &mut GpuRenderer, inputs: &FrameInputs) -> Available {
+    Available(
+        Part::ALL
+            .iter()
+            .map(|&p| {
+                (
+                    p,
+                    render_with(r, inputs, p.request())
+                        .map(|_| ())
+                        .map_err(|e| format!("{e:#}")),
+                )
+            })
+            .collect(),
+    )
+}
+
+/// The GPU estimates of one frame in [`GPU_NAMES`] order and the frame's
+/// bits (pixels and evidence, for the determinism check).
+fn gpu_estimates(f: &HdrFrame, avail: &Available) -> Result<([Option<[f64; 3]>; 9], Vec<u64>)> {
+    let (w, h) = (f.width as usize, f.height as usize);
+    let view = ImageView::new(w, h, &f.pixels)?;
+    let mut scratch = Scratch::default();
+    let opts = EstimateOptions::default();
+    let mut out = [None; 9];
+    let ev: &FrameIlluminants = &f.illuminants;
+    for (i, e) in image_space_estimators()?.iter().enumerate() {
+        out[i] = Some(rgb(&estimate(&view, e, &opts, &mut scratch)?));
+        if avail.has(Part::Mask) {
+            let masked = view.with_exclusion(&ev.emitter_mask)?;
+            out[i + 3] = Some(rgb(&estimate(&masked, e, &opts, &mut scratch)?));
+        }
+    }
+    out[6] = ev.eye_lpv;
+    out[7] = ev.eye_cube;
+    out[8] = ev.surface_irradiance;
+    let mut bits: Vec<u64> = f
+        .pixels
+        .iter()
+        .flatten()
+        .map(|v| v.to_bits() as u64)
+        .collect();
+    for v in [ev.eye_lpv, ev.eye_cube, ev.surface_irradiance]
+        .into_iter()
+        .flatten()
+    {
+        bits.extend(v.map(f64::to_bits));
+    }
+    bits.extend(ev.emitter_mask.iter().map(|&m| m as u64));
+    Ok((out, bits))
+}
+
+/// A renderer that serves frames rendered before, in order, each checked
+/// against the inputs the walkthrough extracts (camera, lights, object
+/// poses) and for the evidence it requests.
+struct Replay {
+    frames: Rc<Vec<(FrameInputs, HdrFrame)>>,
+    next: usize,
+}
+
+impl Renderer for Replay {
+    fn render(&mut self, inputs: &FrameInputs) -> Result<HdrFrame> {
+        let (want, f) = self
+            .frames
+            .get(self.next)
+            .with_context(|| format!("the replay has no frame {}", self.next))?;
+        if want.camera != inputs.camera
+            || want.lights != inputs.lights
+            || want.objects != inputs.objects
+        {
+            bail!(
+                "replay frame {}: the walkthrough's inputs differ from the rendered ones",
+                self.next
+            );
+        }
+        let req = inputs.illuminants;
+        let ev = &f.illuminants;
+        if (req.eye_lpv && ev.eye_lpv.is_none())
+            || (req.eye_cube && ev.eye_cube.is_none())
+            || (req.surface_irradiance && ev.surface_irradiance.is_none())
+            || (req.emitter_mask && ev.emitter_mask.is_empty())
+        {
+            bail!("replay frame {}: {req:?} was not rendered", self.next);
+        }
+        self.next += 1;
+        Ok(f.clone())
+    }
+}
+
+/// One replayed walkthrough: the displayed white per tick, whether the tick
+/// follows a cut, the cone adaptation, and the display frame at `picture`.
+struct Walk {
+    white: Vec<[f64; 2]>,
+    cut: Vec<bool>,
+    cone: Vec<f64>,
+    picture: Option<Vec<[u8; 3]>>,
+}
+
+fn walk(
+    scenario: &Scenario,
+    scene: &Scene,
+    frames: &Rc<Vec<(FrameInputs, HdrFrame)>>,
+    estimator: Option<&str>,
+    masked: bool,
+    order: &str,
+    picture: Option<u64>,
+) -> Result<Walk> {
+    let mut sc = scenario.clone();
+    let wb = &mut sc.stages.white_balance;
+    wb.estimator = estimator
+        .map(EstimatorName::new)
+        .transpose()
+        .map_err(anyhow::Error::msg)?;
+    wb.mask_emitters = masked;
+    wb.order = OrderName::new(order).map_err(anyhow::Error::msg)?;
+    let mut w = Walkthrough::new(
+        sc,
+        scene.clone(),
+        Box::new(Replay {
+            frames: frames.clone(),
+            next: 0,
+        }),
+    )?;
+    let mut out = Walk {
+        white: Vec::new(),
+        cut: Vec::new(),
+        cone: Vec::new(),
+        picture: None,
+    };
+    for k in 0..frames.len() as u64 {
+        let r = w.step()?;
+        out.white.push(r.eye.white);
+        out.cut.push(r.cut);
+        out.cone.push(r.eye.cone);
+        if picture == Some(k) {
+            out.picture = Some(w.displayed().pixels.clone());
+        }
+    }
+    Ok(out)
+}
+
+/// `|Δxy| / Δt` of the displayed white between consecutive ticks (not
+/// across a cut; NaN whites, without white balance, left out).
+fn white_rates(w: &Walk, dt: f64) -> Vec<f64> {
+    (1..w.white.len())
+        .filter(|&k| !w.cut[k])
+        .filter_map(|k| {
+            let (a, b) = (w.white[k - 1], w.white[k]);
+            let d = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt() / dt;
+            d.is_finite().then_some(d)
+        })
+        .collect()
+}
+
 fn median(mut v: Vec<f64>) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
     v.sort_by(f64::total_cmp);
     let n = v.len();
     if n % 2 == 1 {
@@ -176,6 +540,47 @@ fn worst(v: &[f64]) -> f64 {
 fn xy(c: [f64; 3]) -> String {
     let e = Estimate::from_rgb(c, 1, 1);
     format!("({:.4}, {:.4})", e.xy.x, e.xy.y)
+}
+
+/// Distinct plot colours.
+const COLORS: [Rgb; 12] = [
+    [90, 90, 90],
+    [230, 120, 20],
+    [200, 60, 60],
+    [150, 60, 170],
+    [60, 120, 200],
+    [40, 160, 160],
+    [120, 170, 40],
+    [200, 170, 20],
+    [20, 60, 140],
+    [0, 150, 70],
+    [170, 30, 110],
+    [0, 0, 0],
+];
+
+/// The side-by-side picture: one panel per entry (`w × h` pixels, each
+/// drawn as a 2×2 block), a label above each.
+fn side_by_side(panels: &[(&str, &[[u8; 3]])], w: u32, h: u32) -> Canvas {
+    const PAD: u32 = 8;
+    const LABEL: u32 = 18;
+    const S: u32 = 2;
+    let n = panels.len() as u32;
+    let mut cv = Canvas::new(
+        n * w * S + (n + 1) * PAD,
+        h * S + LABEL + 2 * PAD,
+        [255, 255, 255],
+    );
+    for (i, (label, px)) in panels.iter().enumerate() {
+        let x0 = (PAD + i as u32 * (w * S + PAD)) as i64;
+        cv.text(x0, PAD as i64, label, [40, 40, 40]);
+        for y in 0..h * S {
+            for x in 0..w * S {
+                let c = px[((y / S) * w + x / S) as usize];
+                cv.put(x0 + x as i64, (PAD + LABEL + y) as i64, c);
+            }
+        }
+    }
+    cv
 }
 
 fn main() -> Result<()> {
@@ -197,18 +602,50 @@ fn main() -> Result<()> {
         Some(s) => bail!("bounces '{s}': must be one or full"),
     };
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let out_dir = args
+        .get(3)
+        .map_or_else(|| root.join("docs/images"), PathBuf::from);
+    if !out_dir.is_dir() {
+        bail!("OUT '{}': not a folder", out_dir.display());
+    }
+    let hz = parse(4, 10, "HZ")?;
+    let step_ns = eyelight_scene::scenario::step_for_hz(hz as f64)
+        .with_context(|| format!("HZ {hz}: no tick of whole nanoseconds"))?;
+
     let mut frames = Vec::new();
     let mut check: Option<(Scene, FrameInputs)> = None;
+    let mut avail: Option<Available> = None;
+    let mut gpu_check: Option<(Scenario, Scene, FrameInputs, Vec<u64>)> = None;
+    let mut adapter = String::new();
+    // Per scenario, the replays: (name, dt, walks in WALKS order, integrated eye-cube walk).
+    let mut replays: Vec<(&str, f64, Vec<Option<Walk>>, Option<Walk>)> = Vec::new();
+    let mut picture: Option<Vec<Option<Vec<[u8; 3]>>>> = None;
+    let mut replay_check: Option<(Scenario, Scene, Rc<Vec<(FrameInputs, HdrFrame)>>, Vec<u64>)> =
+        None;
     for name in SCENARIOS {
         let path = root.join(format!("assets/scenarios/{name}.ron"));
         let (scenario, scene) =
             eyelight::world::load(&path).with_context(|| format!("{}", path.display()))?;
+        let mut gpu = gpu_renderer(&scenario, &scene)?;
+        adapter = gpu.adapter();
         for f in FRACTIONS {
             let tick = (f * scenario.ticks() as f64) as u64;
             let inputs = inputs_at(&scenario, &scene, tick)
                 .with_context(|| format!("{name}: tick {tick} is past the end"))?;
             let mut frame = evaluate(&scene, &inputs, spp, eye_samples, eye_bounces)?;
             frame.label = format!("{name} tick {tick}");
+            let av = avail.get_or_insert_with(|| probe(&mut gpu, &inputs));
+            let full = render_with(&mut gpu, &inputs, av.request())
+                .with_context(|| format!("{}: GPU render", frame.label))?;
+            let (est, bits) = gpu_estimates(&full, av)?;
+            frame.gpu = est;
+            frame.gpu_base_ms = time_render(&mut gpu, &inputs, IlluminantRequest::default())?;
+            for (k, p) in Part::ALL.iter().enumerate() {
+                if av.has(*p) {
+                    let t = time_render(&mut gpu, &inputs, p.request())?;
+                    frame.gpu_part_ms[k] = Some(t - frame.gpu_base_ms);
+                }
+            }
             eprintln!(
                 "{}: truth at the eye {}, lamp {}",
                 frame.label,
@@ -216,10 +653,74 @@ fn main() -> Result<()> {
                 frame.lamp.map_or("—".into(), xy)
             );
             if check.is_none() {
-                check = Some((scene.clone(), inputs));
+                check = Some((scene.clone(), inputs.clone()));
+                gpu_check = Some((scenario.clone(), scene.clone(), inputs, bits));
             }
             frames.push(frame);
         }
+        // The walkthrough replay at HZ.
+        let av = avail.as_ref().context("no frame")?;
+        let mut sc = scenario.clone();
+        sc.step_ns = eyelight_scene::scenario::StepNs(step_ns);
+        sc.resolution.width = GPU_SIZE.0;
+        sc.resolution.height = GPU_SIZE.1;
+        let ticks = sc.ticks();
+        let mut rendered = Vec::with_capacity(ticks as usize);
+        for k in 0..ticks {
+            let inputs = inputs_at(&sc, &scene, k).context("a replay tick past the end")?;
+            let f = render_with(&mut gpu, &inputs, av.request())
+                .with_context(|| format!("{name}: replay tick {k}"))?;
+            rendered.push((inputs, f));
+        }
+        let rendered = Rc::new(rendered);
+        let pic_tick = (name == PICTURE.0).then(|| (PICTURE.1 * ticks as f64) as u64);
+        let dt = step_ns as f64 * 1e-9;
+        let mut walks = Vec::new();
+        for (_, est, masked) in WALKS {
+            walks.push(if av.has(Part::of_walk(est, masked)) {
+                Some(walk(
+                    &sc,
+                    &scene,
+                    &rendered,
+                    est,
+                    masked,
+                    "balance-then-tonemap",
+                    pic_tick,
+                )?)
+            } else {
+                None
+            });
+        }
+        let integrated = if av.has(Part::EyeCube) {
+            Some(walk(
+                &sc,
+                &scene,
+                &rendered,
+                Some("eye-cube"),
+                false,
+                "integrated",
+                None,
+            )?)
+        } else {
+            None
+        };
+        if pic_tick.is_some() {
+            picture = Some(
+                walks
+                    .iter()
+                    .map(|w| w.as_ref().and_then(|w| w.picture.clone()))
+                    .collect(),
+            );
+        }
+        if replay_check.is_none() {
+            let bits = walks[1]
+                .as_ref()
+                .map(|w| w.white.iter().flatten().map(|v| v.to_bits()).collect())
+                .unwrap_or_default();
+            replay_check = Some((sc.clone(), scene.clone(), rendered.clone(), bits));
+        }
+        eprintln!("{name}: replayed {ticks} ticks at {hz} Hz");
+        replays.push((name, dt, walks, integrated));
     }
     // Determinism: the first frame again on one thread, the same bits.
     let (scene, inputs) = check.context("no frame")?;
@@ -234,6 +735,30 @@ fn main() -> Result<()> {
         v
     };
     let identical = bits(first) == bits(&again);
+    // The GPU frame again, from a fresh renderer; a replay again.
+    let av = avail.as_ref().context("no frame")?;
+    let (sc, scene, inputs, want) = gpu_check.context("no frame")?;
+    let mut gpu = gpu_renderer(&sc, &scene)?;
+    let f = render_with(&mut gpu, &inputs, av.request())?;
+    let gpu_identical = gpu_estimates(&f, av)?.1 == want;
+    let (sc, scene, rendered, want) = replay_check.context("no replay")?;
+    let (_, est, masked) = WALKS[1];
+    let w = walk(
+        &sc,
+        &scene,
+        &rendered,
+        est,
+        masked,
+        "balance-then-tonemap",
+        None,
+    )?;
+    let replay_identical = w
+        .white
+        .iter()
+        .flatten()
+        .map(|v| v.to_bits())
+        .collect::<Vec<u64>>()
+        == want;
 
     println!(
         "Recovery angular error (degrees) over {} frames ({} scenarios × {} ticks), {}×{} frames, {spp} spp, eye-centred {eye_samples} directions; truth (a): eye irradiance, every bounce, {TRUTH_SAMPLES} directions; truth (b): the lamp's colour.\n",
@@ -283,12 +808,226 @@ fn main() -> Result<()> {
             e.join(" | ")
         );
     }
+
+    // The walkthrough's estimators on the GPU frames.
     println!(
-        "\nBit-identical on one thread (first frame's estimates and truth): {}",
-        if identical { "yes" } else { "NO" }
+        "\nThe walkthrough's estimators on the GPU renderer's frames ({}×{}, {adapter}), same frames and truth (a); cost: the render's extra time for the part the estimator reads (fastest of {TIMING_REPEATS}; the image-space estimators' own time is in the table above); render without evidence {:.1} ms (median).\n",
+        GPU_SIZE.0,
+        GPU_SIZE.1,
+        median(frames.iter().map(|f| f.gpu_base_ms).collect())
     );
-    if !identical {
-        bail!("the estimates differ between thread counts");
+    for (p, r) in &av.0 {
+        if let Err(e) = r {
+            println!("Not available from the GPU renderer: {} ({e}).\n", p.name());
+        }
+    }
+    println!("| estimator | median (a) | worst (a) | median (b) | worst (b) | extra render cost, ms (median) |");
+    println!("|---|---:|---:|---:|---:|---:|");
+    let mut error_series = Vec::new();
+    for (i, name) in GPU_NAMES.iter().enumerate() {
+        let part = GPU_PARTS[i];
+        if !av.has(part) {
+            println!("| {name} | not available | | | | |");
+            continue;
+        }
+        let a: Vec<f64> = frames
+            .iter()
+            .filter_map(|f| f.gpu[i].map(|e| angle(e, f.eye_truth)))
+            .collect();
+        let b: Vec<f64> = frames
+            .iter()
+            .filter_map(|f| Some(angle(f.gpu[i]?, f.lamp?)))
+            .collect();
+        let cost = match Part::ALL.iter().position(|&p| p == part) {
+            Some(k) => format!(
+                "{:.1}",
+                median(frames.iter().filter_map(|f| f.gpu_part_ms[k]).collect())
+            ),
+            None => "0 (the frame)".into(),
+        };
+        println!(
+            "| {name} | {:.2} | {:.2} | {:.2} | {:.2} | {cost} |",
+            median(a.clone()),
+            worst(&a),
+            median(b.clone()),
+            worst(&b),
+        );
+        error_series.push((name.to_string(), a));
+    }
+    println!("\nPer frame, GPU estimators' error against (a), degrees:\n");
+    let shown: Vec<usize> = (0..9).filter(|&i| av.has(GPU_PARTS[i])).collect();
+    println!(
+        "| frame | {} |",
+        shown
+            .iter()
+            .map(|&i| GPU_NAMES[i])
+            .collect::<Vec<_>>()
+            .join(" | ")
+    );
+    println!("|---|{}", "---:|".repeat(shown.len()));
+    for f in &frames {
+        let e: Vec<String> = shown
+            .iter()
+            .map(|&i| f.gpu[i].map_or("—".into(), |g| format!("{:.2}", angle(g, f.eye_truth))))
+            .collect();
+        println!("| {} | {} |", f.label, e.join(" | "));
+    }
+
+    // The displayed white over the replays.
+    println!(
+        "\nThe displayed white in the walkthrough replays ({hz} Hz, every tick of every scenario, GPU frames, the temporal white balance's defaults): |Δxy|/Δt, CIE 1931 xy per second (ticks after a cut left out).\n"
+    );
+    println!(
+        "| estimator | median | largest | largest per scenario ({}) |",
+        SCENARIOS.join(", ")
+    );
+    println!("|---|---:|---:|---|");
+    for (j, (label, est, masked)) in WALKS.iter().enumerate() {
+        if est.is_none() {
+            continue;
+        }
+        if !av.has(Part::of_walk(*est, *masked)) {
+            println!("| {label} | not available | | |");
+            continue;
+        }
+        let mut all = Vec::new();
+        let mut per = Vec::new();
+        for (_, dt, walks, _) in &replays {
+            let r = walks[j]
+                .as_ref()
+                .map(|w| white_rates(w, *dt))
+                .unwrap_or_default();
+            per.push(format!("{:.4}", worst(&r)));
+            all.extend(r);
+        }
+        println!(
+            "| {label} | {:.4} | {:.4} | {} |",
+            median(all.clone()),
+            worst(&all),
+            per.join(", ")
+        );
+    }
+    println!("\nThe integrated order against the default, eye-cube: relative difference of the cone adaptation luminance per tick.\n");
+    println!("| scenario | median | largest |");
+    println!("|---|---:|---:|");
+    for (name, _, walks, integrated) in &replays {
+        match (&walks[9], integrated) {
+            (Some(d), Some(i)) => {
+                let rel: Vec<f64> = d
+                    .cone
+                    .iter()
+                    .zip(&i.cone)
+                    .map(|(a, b)| (b / a - 1.0).abs())
+                    .filter(|v| v.is_finite())
+                    .collect();
+                println!(
+                    "| {name} | {:.2} % | {:.2} % |",
+                    100.0 * median(rel.clone()),
+                    100.0 * worst(&rel)
+                );
+            }
+            _ => println!("| {name} | not available | |"),
+        }
+    }
+
+    // The plots and the picture.
+    for i in [6, 7] {
+        error_series.push((
+            format!("path tracer: {}", NAMES[i]),
+            frames
+                .iter()
+                .map(|f| angle(f.estimates[i], f.eye_truth))
+                .collect(),
+        ));
+    }
+    let marks: Vec<Marks> = error_series
+        .iter()
+        .enumerate()
+        .map(|(k, (label, a))| Marks {
+            label: label.clone(),
+            color: COLORS[(k + 1) % COLORS.len()],
+            radius: 3,
+            points: a
+                .iter()
+                .enumerate()
+                .map(|(i, &e)| (i as f64 + 1.0, e))
+                .collect(),
+            labels: Vec::new(),
+        })
+        .collect();
+    let errors = Plot {
+        width: 1100,
+        height: 640,
+        title: "Recovery angular error per frame against the light reaching the eye".into(),
+        x_label: "frame (5 scenarios x 4 ticks, in table order)".into(),
+        y_label: "angular error, degrees".into(),
+        x_range: Some((0.0, frames.len() as f64 + 1.0)),
+        y_range: None,
+        series: Vec::new(),
+        bands: Vec::new(),
+    };
+    let png = errors.render_with_marks(&marks).png()?;
+    eyelight_hdr::write_atomic(&out_dir.join("wb3d_errors.png"), &png)?;
+    let (_, dt, walks, _) = replays
+        .iter()
+        .find(|r| r.0 == PICTURE.0)
+        .context("the picture's scenario")?;
+    let series: Vec<Series> = WALKS
+        .iter()
+        .enumerate()
+        .filter_map(|(j, (label, est, _))| {
+            let w = walks[j].as_ref()?;
+            est.as_ref()?;
+            Some(Series {
+                label: label.to_string(),
+                color: COLORS[j % COLORS.len()],
+                dashed: label.contains("masked"),
+                points: w
+                    .white
+                    .iter()
+                    .enumerate()
+                    .map(|(k, p)| (k as f64 * dt, p[0]))
+                    .collect(),
+            })
+        })
+        .collect();
+    let white = Plot {
+        width: 1100,
+        height: 640,
+        title: format!("Displayed white, {} walkthrough, per estimator", PICTURE.0),
+        x_label: "time, s".into(),
+        y_label: "adapted white x (CIE 1931)".into(),
+        x_range: None,
+        y_range: None,
+        series,
+        bands: Vec::new(),
+    };
+    white.write_png(&out_dir.join("wb3d_white.png"))?;
+    let picture = picture.context("the picture's scenario")?;
+    let panels: Vec<(&str, &[[u8; 3]])> = PANELS
+        .iter()
+        .filter_map(|&(j, label)| Some((label, picture[j].as_deref()?)))
+        .collect();
+    let pic = side_by_side(&panels, GPU_SIZE.0, GPU_SIZE.1).png()?;
+    eyelight_hdr::write_atomic(&out_dir.join("wb3d_side_by_side.png"), &pic)?;
+    println!(
+        "\nWritten: {} (angular error per frame), {} (the {} walkthrough's displayed white), {} ({} panels at {:.0} % of the {} walkthrough).",
+        out_dir.join("wb3d_errors.png").display(),
+        out_dir.join("wb3d_white.png").display(),
+        PICTURE.0,
+        out_dir.join("wb3d_side_by_side.png").display(),
+        panels.len(),
+        100.0 * PICTURE.1,
+        PICTURE.0
+    );
+    println!(
+        "\nBit-identical on one thread (first frame's estimates and truth): {}; GPU frame from a fresh renderer: {}; a replay run twice: {}",
+        if identical { "yes" } else { "NO" },
+        if gpu_identical { "yes" } else { "NO" },
+        if replay_identical { "yes" } else { "NO" }
+    );
+    if !(identical && gpu_identical && replay_identical) {
+        bail!("the estimates differ between runs");
     }
     Ok(())
 }
