@@ -162,6 +162,22 @@ const PANELS: [(usize, &str); 4] = [
     (10, "RENDER-BASED (IRRADIANCE)"),
 ];
 
+/// The GPU estimates of a frame in [`GPU_NAMES`] order (`None`: not
+/// available).
+type GpuEstimates = [Option<[f64; 3]>; 9];
+/// Frames rendered once for the replays, with the inputs they were for.
+type Rendered = Rc<Vec<(FrameInputs, HdrFrame)>>;
+
+/// One scenario's replays: its name, the tick in seconds, the walks in
+/// [`WALKS`] order (`None`: the part is not available) and the integrated
+/// eye-cube walk.
+struct Replays {
+    name: &'static str,
+    dt: f64,
+    walks: Vec<Option<Walk>>,
+    integrated: Option<Walk>,
+}
+
 /// A part of [`FrameIlluminants`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Part {
@@ -255,7 +271,7 @@ struct Frame {
     mask_ms: f64,
     eye_truth: [f64; 3],
     lamp: Option<[f64; 3]>,
-    gpu: [Option<[f64; 3]>; 9],
+    gpu: GpuEstimates,
     /// GPU render time without evidence, then the extra of each of
     /// [`Part::ALL`], ms.
     gpu_base_ms: f64,
@@ -385,7 +401,7 @@ fn probe(r: &mut GpuRenderer, inputs: &FrameInputs) -> Available {
 
 /// The GPU estimates of one frame in [`GPU_NAMES`] order and the frame's
 /// bits (pixels and evidence, for the determinism check).
-fn gpu_estimates(f: &HdrFrame, avail: &Available) -> Result<([Option<[f64; 3]>; 9], Vec<u64>)> {
+fn gpu_estimates(f: &HdrFrame, avail: &Available) -> Result<(GpuEstimates, Vec<u64>)> {
     let (w, h) = (f.width as usize, f.height as usize);
     let view = ImageView::new(w, h, &f.pixels)?;
     let mut scratch = Scratch::default();
@@ -422,7 +438,7 @@ fn gpu_estimates(f: &HdrFrame, avail: &Available) -> Result<([Option<[f64; 3]>; 
 /// against the inputs the walkthrough extracts (camera, lights, object
 /// poses) and for the evidence it requests.
 struct Replay {
-    frames: Rc<Vec<(FrameInputs, HdrFrame)>>,
+    frames: Rendered,
     next: usize,
 }
 
@@ -467,7 +483,7 @@ struct Walk {
 fn walk(
     scenario: &Scenario,
     scene: &Scene,
-    frames: &Rc<Vec<(FrameInputs, HdrFrame)>>,
+    frames: &Rendered,
     estimator: Option<&str>,
     masked: bool,
     order: &str,
@@ -618,10 +634,9 @@ fn main() -> Result<()> {
     let mut gpu_check: Option<(Scenario, Scene, FrameInputs, Vec<u64>)> = None;
     let mut adapter = String::new();
     // Per scenario, the replays: (name, dt, walks in WALKS order, integrated eye-cube walk).
-    let mut replays: Vec<(&str, f64, Vec<Option<Walk>>, Option<Walk>)> = Vec::new();
+    let mut replays: Vec<Replays> = Vec::new();
     let mut picture: Option<Vec<Option<Vec<[u8; 3]>>>> = None;
-    let mut replay_check: Option<(Scenario, Scene, Rc<Vec<(FrameInputs, HdrFrame)>>, Vec<u64>)> =
-        None;
+    let mut replay_check: Option<(Scenario, Scene, Rendered, Vec<u64>)> = None;
     for name in SCENARIOS {
         let path = root.join(format!("assets/scenarios/{name}.ron"));
         let (scenario, scene) =
@@ -673,7 +688,7 @@ fn main() -> Result<()> {
             rendered.push((inputs, f));
         }
         let rendered = Rc::new(rendered);
-        let pic_tick = (name == PICTURE.0).then(|| (PICTURE.1 * ticks as f64) as u64);
+        let pic_tick = (name == PICTURE.0).then_some((PICTURE.1 * ticks as f64) as u64);
         let dt = step_ns as f64 * 1e-9;
         let mut walks = Vec::new();
         for (_, est, masked) in WALKS {
@@ -720,7 +735,12 @@ fn main() -> Result<()> {
             replay_check = Some((sc.clone(), scene.clone(), rendered.clone(), bits));
         }
         eprintln!("{name}: replayed {ticks} ticks at {hz} Hz");
-        replays.push((name, dt, walks, integrated));
+        replays.push(Replays {
+            name,
+            dt,
+            walks,
+            integrated,
+        });
     }
     // Determinism: the first frame again on one thread, the same bits.
     let (scene, inputs) = check.context("no frame")?;
@@ -892,10 +912,10 @@ fn main() -> Result<()> {
         }
         let mut all = Vec::new();
         let mut per = Vec::new();
-        for (_, dt, walks, _) in &replays {
-            let r = walks[j]
+        for rp in &replays {
+            let r = rp.walks[j]
                 .as_ref()
-                .map(|w| white_rates(w, *dt))
+                .map(|w| white_rates(w, rp.dt))
                 .unwrap_or_default();
             per.push(format!("{:.4}", worst(&r)));
             all.extend(r);
@@ -910,8 +930,9 @@ fn main() -> Result<()> {
     println!("\nThe integrated order against the default, eye-cube: relative difference of the cone adaptation luminance per tick.\n");
     println!("| scenario | median | largest |");
     println!("|---|---:|---:|");
-    for (name, _, walks, integrated) in &replays {
-        match (&walks[9], integrated) {
+    for rp in &replays {
+        let name = rp.name;
+        match (&rp.walks[9], &rp.integrated) {
             (Some(d), Some(i)) => {
                 let rel: Vec<f64> = d
                     .cone
@@ -968,10 +989,11 @@ fn main() -> Result<()> {
     };
     let png = errors.render_with_marks(&marks).png()?;
     eyelight_hdr::write_atomic(&out_dir.join("wb3d_errors.png"), &png)?;
-    let (_, dt, walks, _) = replays
+    let rp = replays
         .iter()
-        .find(|r| r.0 == PICTURE.0)
+        .find(|r| r.name == PICTURE.0)
         .context("the picture's scenario")?;
+    let (dt, walks) = (rp.dt, &rp.walks);
     let series: Vec<Series> = WALKS
         .iter()
         .enumerate()
