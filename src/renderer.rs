@@ -16,6 +16,7 @@
 
 use anyhow::{bail, Context, Result};
 use eyelight_gpu::frame::{Light as GpuLight, ObjectTransform, TextureData, NO_TEXTURE};
+use eyelight_gpu::illuminant::{Evidence, IlluminantPass, Parts, DEFAULT_CUBE_SIZE};
 use eyelight_gpu::{
     Camera as GpuCamera, DirectRenderer, FrameReport, GiPasses, GiSettings, GpuContext, Material,
     SceneBinding, SceneBuffers, SceneData, Vertex,
@@ -68,19 +69,36 @@ impl IlluminantRequest {
 /// Illuminant evidence that only a renderer has, for white balance in the
 /// 3D context; each part is `None` (empty) unless
 /// [`FrameInputs::illuminants`] requested it. Colours are linear Rec.709.
+///
+/// The GPU renderer computes each part on the GPU (`eyelight_gpu::illuminant`
+/// holds the formulas and their sources) and only when asked: a frame that
+/// asks for nothing records no extra pass ([`FrameReport::illuminant_passes`]
+/// is 0).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct FrameIlluminants {
     /// The irradiance at the eye over the hemisphere around the view
     /// direction (lx per channel), from the LPV's spherical harmonics at
-    /// the eye position plus the direct light reaching the eye.
+    /// the eye position plus the direct light reaching the eye (Gruson,
+    /// Ribardière & Cozot, Pacific Graphics 2013): the LPV lookup the
+    /// surfaces use, at the eye, for a surface facing the view direction,
+    /// plus `Σ I·max(0, cos θ)/d²` over the punctual lights, shadowed. The
+    /// GPU renderer without indirect light cannot make it (an error).
     pub eye_lpv: Option<[f64; 3]>,
-    /// The same irradiance from a small cube map rendered at the eye.
+    /// The same irradiance from a small cube map rendered at the eye
+    /// (6 × 32² texels, view-aligned, the frame's own direct and indirect
+    /// shading; exact texel solid angles), plus the same punctual part.
     pub eye_cube: Option<[f64; 3]>,
     /// The irradiance before albedo (direct plus indirect, lx) averaged
-    /// over the visible lit surfaces.
+    /// over the visible lit surfaces (after Wilkie & Weidlich, EGSR 2009):
+    /// `Σ Y(E)·E / Σ Y(E)` over the pixels that see a non-emissive surface
+    /// with irradiance luminance `Y(E) > 0`, so each surface counts as much
+    /// as it is lit; sky, emitters and unlit surfaces are left out. Zeros
+    /// when no pixel is lit.
     pub surface_irradiance: Option<[f64; 3]>,
-    /// Per pixel (row-major, the frame's size): whether the pixel sees an
-    /// emissive surface; empty unless requested.
+    /// Per pixel (row-major, the frame's size): whether the pixel shows a
+    /// light source — an emissive surface (as the frame's materials emit:
+    /// a lamp switched off is not one) or, where no surface is, a sky of
+    /// non-zero luminance; empty unless requested.
     pub emitter_mask: Vec<bool>,
 }
 
@@ -339,6 +357,11 @@ pub struct GpuRenderer {
     scales: Vec<[f32; 3]>,
     next_scales: Vec<[f32; 3]>,
     scaled: Vec<Material>,
+    /// The illuminant-evidence passes, made at the first frame that asks
+    /// for evidence (a walkthrough that never does pays nothing).
+    illuminants: Option<IlluminantPass>,
+    /// Texels per side of each face of the eye cube map.
+    cube_size: u32,
 }
 
 impl GpuRenderer {
@@ -399,7 +422,23 @@ impl GpuRenderer {
             stand_ins: StandIns::of(scene),
             next_scales: Vec::new(),
             scaled: Vec::new(),
+            illuminants: None,
+            cube_size: DEFAULT_CUBE_SIZE,
         })
+    }
+
+    /// Texels per side of each face of the eye cube map
+    /// ([`FrameIlluminants::eye_cube`]), default 32; a multiple of 8 in
+    /// 8..=1024. Takes effect at the next frame that asks for evidence.
+    pub fn set_eye_cube_size(&mut self, n: u32) -> Result<()> {
+        if n < 8 || !n.is_multiple_of(8) || n > 1024 {
+            bail!("eye cube size {n}: must be a multiple of 8 in 8..=1024");
+        }
+        if n != self.cube_size {
+            self.cube_size = n;
+            self.illuminants = None;
+        }
+        Ok(())
     }
 
     /// The adapter, for reports.
@@ -428,12 +467,32 @@ impl GpuRenderer {
 
 impl Renderer for GpuRenderer {
     fn render(&mut self, inputs: &FrameInputs) -> Result<HdrFrame> {
-        if inputs.illuminants.any() {
+        let request = inputs.illuminants;
+        let parts = Parts {
+            emitter_mask: request.emitter_mask,
+            surface_irradiance: request.surface_irradiance,
+            eye_lpv: request.eye_lpv,
+            eye_cube: request.eye_cube,
+        };
+        if parts.eye_lpv && self.gi.is_none() {
             bail!(
-                "the GPU renderer cannot make the requested illuminant evidence {:?}",
-                inputs.illuminants
+                "the eye-centred LPV illuminant (eye_lpv) needs indirect light; this renderer \
+                 has none (gi off)"
             );
         }
+        if parts.any() && self.illuminants.is_none() {
+            self.illuminants = Some(
+                IlluminantPass::new(
+                    &self.ctx,
+                    &self.direct,
+                    &self.buffers,
+                    self.gi.as_ref(),
+                    self.cube_size,
+                )
+                .context("setting up the illuminant-evidence passes")?,
+            );
+        }
+        self.direct.set_irradiance_output(parts.surface_irradiance);
         if !inputs.objects.is_empty() {
             if inputs.objects.len() != self.objects.names.len() {
                 bail!(
@@ -519,19 +578,53 @@ impl Renderer for GpuRenderer {
                 )
             })??;
         }
+        if let Some(pass) = &mut self.illuminants {
+            report.illuminant_passes = self.ctx.checked(|| {
+                pass.encode(
+                    &self.ctx,
+                    &mut enc,
+                    &self.direct,
+                    &self.buffers,
+                    self.gi.as_ref(),
+                    &camera,
+                    self.lights.len() as u32,
+                    parts,
+                )
+            })??;
+        }
         self.direct.submit_with_readback(&self.ctx, enc);
         let pixels = self.direct.read_frame(&self.ctx)?;
         if let Some(gi) = &self.gi {
             gi.finish(&self.ctx, &mut report)?;
         }
+        let evidence = match &self.illuminants {
+            Some(pass) if parts.any() => pass.read(&self.ctx)?,
+            _ => Evidence::default(),
+        };
         let (width, height) = self.direct.size();
         Ok(HdrFrame {
             width,
             height,
             pixels,
             report,
-            illuminants: FrameIlluminants::default(),
+            illuminants: frame_illuminants(evidence),
         })
+    }
+}
+
+/// The frame's evidence from the GPU's parts: each eye estimate is its
+/// rendered (LPV or cube) irradiance plus the punctual lights' direct
+/// illuminance at the eye.
+fn frame_illuminants(e: Evidence) -> FrameIlluminants {
+    let plus = |a: Option<[f64; 3]>| {
+        a.zip(e.eye_direct)
+            .map(|(a, d)| [a[0] + d[0], a[1] + d[1], a[2] + d[2]])
+    };
+    FrameIlluminants {
+        eye_lpv: plus(e.eye_lpv_indirect),
+        eye_cube: plus(e.eye_cube_rendered),
+        surface_irradiance: e.surface.map(|s| s.mean),
+        emitter_mask: e.emitter_mask,
     }
 }
 

@@ -271,6 +271,17 @@ impl GiPasses {
         self.lookup.indirect()
     }
 
+    /// The lookup pass (its grid and volumes, its composition pipeline).
+    pub(crate) fn lookup(&self) -> &LpvLookupPass {
+        &self.lookup
+    }
+
+    /// The propagated volumes the lookup reads (one per cascade, finest first), read back:
+    /// for tests of passes that look them up. Waits for the GPU.
+    pub fn read_volumes(&self, ctx: &GpuContext) -> Result<Vec<eyelight_lpv::ShVolume>, GpuError> {
+        self.lpv.read_accumulated(ctx)
+    }
+
     /// Forgets the propagated volumes, so that the next frame injects and propagates.
     pub fn invalidate(&mut self) {
         self.key.clear();

@@ -18,6 +18,9 @@
 //! - [`inject`]: deterministic (fixed-point) VPL and geometry-volume injection, the mirror of
 //!   `eyelight_lpv::inject`.
 //! - [`gi`]: the indirect-light passes of a frame in order, with skips when nothing changed.
+//! - [`illuminant`]: illuminant evidence for white balance in the 3D context (emitter mask,
+//!   render-based surface irradiance, eye-centred irradiance from the LPV and from a cube map
+//!   at the eye), computed on the GPU only when asked for.
 //! - [`stats`]: deterministic luminance statistics (counts, min/max,
 //!   log-average, histogram percentiles), the mirror of
 //!   `eyelight_hdr::stats`.
@@ -30,6 +33,7 @@ pub mod context;
 pub mod direct;
 pub mod frame;
 pub mod gi;
+pub mod illuminant;
 pub mod inject;
 pub(crate) mod light_views;
 pub mod lpv;
@@ -41,6 +45,7 @@ pub use context::{GpuContext, GpuError};
 pub use direct::{DirectRenderer, FrameReport, SceneBinding, SceneBuffers, ShadowSettings};
 pub use frame::{Camera, Light, Material, ObjectTransform, SceneData, TextureData, Vertex};
 pub use gi::{GiPasses, GiSettings};
+pub use illuminant::IlluminantPass;
 pub use inject::{Batch, InjectCounts, LpvInjectPass};
 pub use lpv::{LpvLookupPass, LpvPropagationPass};
 pub use rsm::{RsmPass, RsmReport, RsmSettings};
@@ -56,6 +61,8 @@ pub const SHADERS: &[(&str, &str)] = &[
     ("direct/gbuffer.wgsl", direct::GBUFFER_SHADER),
     ("direct/shade.wgsl", direct::SHADE_SHADER),
     ("direct/shadow.wgsl", direct::SHADOW_SHADER),
+    ("illuminant/cube.wgsl", illuminant::CUBE_SHADER),
+    ("illuminant/surface.wgsl", illuminant::SURFACE_SHADER),
     ("inject/inject.wgsl", inject::INJECT_SHADER),
     ("lpv/lookup.wgsl", lpv::LOOKUP_SHADER),
     ("lpv/propagate.wgsl", lpv::PROPAGATE_SHADER),

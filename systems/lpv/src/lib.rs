@@ -48,7 +48,7 @@ pub use inject::{
     blocking_potential, inject_flux_sources, inject_geometry, inject_vpls, orthographic_texel_area,
     perspective_texel_area, FluxSource, InjectReport, RsmTexel, Surfel,
 };
-pub use lookup::{cascade_irradiance, indirect_irradiance, sample, LookupOptions};
+pub use lookup::{cascade_irradiance, eye_irradiance, indirect_irradiance, sample, LookupOptions};
 pub use propagate::{propagate, propagate_step, FaceBlocking, PropagationOptions, Propagator};
 pub use volume::{GeometryVolume, ShVolume};
 

@@ -151,3 +151,69 @@ pub fn indirect_irradiance(
     }
     Ok(out)
 }
+
+/// The indirect irradiance per colour at the eye over the hemisphere around the view direction
+/// (lx when the volumes hold cd): the surfaces' lookup ([`indirect_irradiance`], cascade blend
+/// and dampening included) at `eye` for a surface whose unit normal is `forward` — the LPV form
+/// of the eye-centred estimate of Gruson, Ribardière & Cozot ("Eye-centred color adaptation in
+/// global illumination", Computer Graphics Forum 32(7), Pacific Graphics 2013), whose eye
+/// adapts to `E = ∫ L(ω) cos θ dω` over the hemisphere it faces. `forward` is normalised here;
+/// a zero or non-finite one is an error.
+pub fn eye_irradiance(
+    cascades: &[Cascade],
+    volumes: &[ShVolume],
+    eye: Vec3,
+    forward: Vec3,
+    options: &LookupOptions,
+) -> Result<[f32; 3], LpvError> {
+    let n = forward.normalize_or_zero();
+    if n == Vec3::ZERO || !n.is_finite() {
+        return Err(LpvError::Mismatch(format!(
+            "eye_irradiance: view direction {forward} has no direction"
+        )));
+    }
+    indirect_irradiance(cascades, volumes, eye, n, options)
+}
+
+#[cfg(test)]
+mod eye_tests {
+    use super::*;
+    use crate::grid::LpvConfig;
+
+    /// A volume holding one colour's SH `a` in every cell, the others zero.
+    fn uniform(resolution: u32, a: Sh4) -> ShVolume {
+        let mut v = ShVolume::new(resolution);
+        for cell in 0..(resolution as usize).pow(3) {
+            v.add_to_cell(0, cell, a);
+        }
+        v
+    }
+
+    #[test]
+    fn eye_irradiance_is_the_cosine_lobe_of_the_light_coming_toward_the_eye() {
+        // One cascade of uniform SH: 10 × the SH projection of a direction travelling −z
+        // (light arriving from +z). For the eye facing +z the band-0/1 cosine convolution of
+        // that delta is the band-0/1 reconstruction of max(n·ω, 0) at its peak, 1/4 + 1/2 =
+        // 3/4 (Ramamoorthi & Hanrahan, SIGGRAPH 2001: Â₀ = π, Â₁ = 2π/3), so E = 7.5 / s²;
+        // facing −z it is 1/4 − 1/2 < 0, clamped to 0. Uniform cells: no dampening, weight 1.
+        let config = LpvConfig {
+            cascades: 1,
+            ..LpvConfig::default()
+        };
+        let cascades = config.cascades_around(Vec3::ZERO).unwrap();
+        let a = sh::basis(Vec3::NEG_Z).map(|c| 10.0 * c);
+        let volumes = vec![uniform(cascades[0].resolution, a)];
+        let options = LookupOptions::default();
+        let s = cascades[0].cell_size;
+        let by_hand = 7.5 / (s * s);
+        let e = eye_irradiance(&cascades, &volumes, Vec3::ZERO, Vec3::Z * 3.0, &options).unwrap();
+        assert!(
+            (e[0] - by_hand).abs() <= 1e-6 * by_hand,
+            "{e:?} vs {by_hand}"
+        );
+        assert_eq!((e[1], e[2]), (0.0, 0.0));
+        let away = eye_irradiance(&cascades, &volumes, Vec3::ZERO, Vec3::NEG_Z, &options).unwrap();
+        assert_eq!(away, [0.0; 3]);
+        assert!(eye_irradiance(&cascades, &volumes, Vec3::ZERO, Vec3::ZERO, &options).is_err());
+    }
+}

@@ -92,7 +92,9 @@ pub(crate) struct ViewUniform {
     pub right: [f32; 4],
     pub up: [f32; 4],
     pub size: [u32; 4],
-    /// RGB sky luminance (cd/m²) seen where no surface is; w unused.
+    /// RGB sky luminance (cd/m²) seen where no surface is; w: 1 to write
+    /// each pixel's irradiance before albedo ([`DirectRenderer::irradiance`]),
+    /// 0 not to.
     pub sky: [f32; 4],
 }
 
@@ -325,6 +327,9 @@ pub struct FrameReport {
     pub vpl_overflow: u32,
     /// Fixed-point overflows of the geometry-volume injection.
     pub geometry_overflow: u32,
+    /// Passes recorded for illuminant evidence (`crate::illuminant`): 0 when the frame asked
+    /// for none.
+    pub illuminant_passes: u32,
 }
 
 #[repr(C)]
@@ -357,6 +362,10 @@ pub struct DirectRenderer {
     view: wgpu::Buffer,
     lights: wgpu::Buffer,
     hdr: wgpu::Buffer,
+    /// The irradiance before albedo per pixel (`3·w·h` f32, lx), written only
+    /// while [`DirectRenderer::set_irradiance_output`] is on.
+    irradiance: wgpu::Buffer,
+    irradiance_on: bool,
     /// `MAP_READ` copy of `hdr` for [`DirectRenderer::render`], kept from
     /// frame to frame.
     readback: wgpu::Buffer,
@@ -375,6 +384,32 @@ impl DirectRenderer {
     /// where a pixel sees no surface (default black).
     pub fn set_sky(&mut self, rgb: [f32; 3]) {
         self.sky = rgb;
+    }
+
+    /// The sky's luminance, cd/m² per channel.
+    pub fn sky(&self) -> [f32; 3] {
+        self.sky
+    }
+
+    /// Whether the frames encoded from now on write each pixel's
+    /// irradiance before albedo into [`Self::irradiance`] (the shading's
+    /// direct E, plus the LPV composition's indirect E): off by default, so
+    /// that a frame nobody asks it of does not pay its `12·w·h` bytes of
+    /// writes.
+    pub fn set_irradiance_output(&mut self, on: bool) {
+        self.irradiance_on = on;
+    }
+
+    /// Whether [`Self::set_irradiance_output`] is on.
+    pub fn irradiance_output(&self) -> bool {
+        self.irradiance_on
+    }
+
+    /// The irradiance before albedo of the last frame encoded with
+    /// [`Self::set_irradiance_output`] on: `3·w·h` f32, lx, row-major, 0
+    /// where no surface is.
+    pub fn irradiance(&self) -> &wgpu::Buffer {
+        &self.irradiance
     }
 
     /// Pipelines, G-buffer and output for `width × height` frames, with the
@@ -439,6 +474,7 @@ impl DirectRenderer {
                 U::STORAGE | U::COPY_DST,
             );
             let hdr = buf("hdr", out_bytes, U::STORAGE | U::COPY_SRC);
+            let irradiance = buf("irradiance", out_bytes, U::STORAGE | U::COPY_SRC);
             let readback = buf("hdr readback", out_bytes, U::MAP_READ | U::COPY_DST);
             let target = |label, format| {
                 d.create_texture(&wgpu::TextureDescriptor {
@@ -546,6 +582,7 @@ impl DirectRenderer {
                     ),
                     storage_entry(9, S::COMPUTE, true),
                     storage_entry(10, S::COMPUTE, true),
+                    storage_entry(11, S::COMPUTE, false),
                 ],
             );
             let module = shader(d, "shade.wgsl", SHADE_SHADER);
@@ -567,6 +604,8 @@ impl DirectRenderer {
                 view,
                 lights,
                 hdr,
+                irradiance,
+                irradiance_on: false,
                 readback,
                 depth,
                 normal,
@@ -646,9 +685,40 @@ impl DirectRenderer {
                     entry(8, wgpu::BindingResource::TextureView(&self.shadow_array)),
                     entry(9, self.shadow_views.as_entire_binding()),
                     entry(10, self.shadow_params.as_entire_binding()),
+                    entry(11, self.irradiance.as_entire_binding()),
                 ],
             }),
         }
+    }
+
+    /// The shading pipeline and its layout, for views other than the
+    /// camera's (the eye's cube map, `crate::illuminant`).
+    pub(crate) fn shade_pipeline(&self) -> (&wgpu::ComputePipeline, &wgpu::BindGroupLayout) {
+        (&self.shade_pipeline, &self.shade_layout)
+    }
+
+    /// The G-buffer pipeline and its layout.
+    pub(crate) fn gbuffer_pipeline(&self) -> (&wgpu::RenderPipeline, &wgpu::BindGroupLayout) {
+        (&self.gbuffer_pipeline, &self.gbuffer_layout)
+    }
+
+    /// The light table, the shadow-map array and its per-layer views and
+    /// parameters, as the shading reads them (`shade.wgsl` bindings 2, 8, 9,
+    /// 10), filled by each [`Self::encode`].
+    pub(crate) fn light_bindings(
+        &self,
+    ) -> (
+        &wgpu::Buffer,
+        &wgpu::TextureView,
+        &wgpu::Buffer,
+        &wgpu::Buffer,
+    ) {
+        (
+            &self.lights,
+            &self.shadow_array,
+            &self.shadow_views,
+            &self.shadow_params,
+        )
     }
 
     /// Assigns shadow layers to `lights` in order and computes each layer's
@@ -770,7 +840,12 @@ impl DirectRenderer {
             right: (s * t * aspect).extend(0.0).into(),
             up: (u * t).extend(0.0).into(),
             size: [self.width, self.height, lights.len() as u32, NO_OBJECT],
-            sky: [self.sky[0], self.sky[1], self.sky[2], 0.0],
+            sky: [
+                self.sky[0],
+                self.sky[1],
+                self.sky[2],
+                if self.irradiance_on { 1.0 } else { 0.0 },
+            ],
         };
         ctx.queue
             .write_buffer(&self.view, 0, bytemuck::bytes_of(&uniform));

@@ -16,7 +16,9 @@ struct View {
     right: vec4<f32>,
     up: vec4<f32>,
     size: vec4<u32>,
-    // RGB sky luminance (cd/m²) where no surface is.
+    // RGB sky luminance (cd/m²) where no surface is; w = 1: also write each
+    // pixel's irradiance before albedo to `irradiance` (white balance asked
+    // for it), 0: do not.
     sky: vec4<f32>,
 }
 
@@ -64,6 +66,12 @@ const PI: f32 = 3.14159265358979;
 @group(0) @binding(8) var shadow_map: texture_depth_2d_array;
 @group(0) @binding(9) var<storage, read> shadow_views: array<mat4x4<f32>>;
 @group(0) @binding(10) var<storage, read> shadow_params: array<ShadowParams>;
+// The direct irradiance E (lx, RGB) per pixel, 3 f32 at 3 i (0 where no
+// surface is), written only when view.sky.w = 1; the LPV composition adds
+// the indirect irradiance to it.
+@group(0) @binding(11) var<storage, read_write> irradiance: array<f32>;
+// eye_direct's output: the direct illuminance at the eye (xyz, lx).
+@group(0) @binding(12) var<storage, read_write> eye_out: array<vec4<f32>>;
 
 // Fraction of light `l` reaching `p` (normal `n`) by its shadow map: 3×3
 // percentage-closer filtering (Reeves, Salesin & Cook 1987) of depth
@@ -145,6 +153,7 @@ fn shade(@builtin(global_invocation_id) id: vec3<u32>) {
     let i = id.y * w + id.x;
     let m = textureLoad(g_material, px, 0).x;
     var out = view.sky.rgb;
+    var irr = vec3<f32>(0.0);
     if (m > 0u) {
         let depth = textureLoad(g_depth, px, 0);
         let ndc = vec2<f32>(
@@ -170,8 +179,36 @@ fn shade(@builtin(global_invocation_id) id: vec3<u32>) {
             }
         }
         out = albedo * e / PI + materials[m - 1u].emission.rgb;
+        irr = e;
+    }
+    if (view.sky.w > 0.5) {
+        irradiance[3u * i] = irr.r;
+        irradiance[3u * i + 1u] = irr.g;
+        irradiance[3u * i + 2u] = irr.b;
     }
     hdr[3u * i] = out.r;
     hdr[3u * i + 1u] = out.g;
     hdr[3u * i + 2u] = out.b;
+}
+
+// The direct illuminance at the eye over the hemisphere around the view
+// direction (lx, RGB): Σ_lights E(eye, n = forward) · visibility, the
+// shading's own `illuminance` (I cos θ / d², θ from the view direction, zero
+// behind; spot cone and range window) and shadow-map `visibility` (its
+// normal offset along the view direction) — the punctual part of the
+// eye-centred estimate of Gruson, Ribardière & Cozot (Pacific Graphics
+// 2013). One invocation; lights summed in table order.
+@compute @workgroup_size(1, 1, 1)
+fn eye_direct() {
+    let p = view.eye.xyz;
+    let n = view.forward.xyz;
+    var e = vec3<f32>(0.0);
+    for (var k = 0u; k < view.size.z; k++) {
+        let l = lights[k];
+        let ek = illuminance(l, p, n);
+        if (any(ek > vec3<f32>(0.0))) {
+            e += ek * visibility(l, p, n);
+        }
+    }
+    eye_out[0] = vec4<f32>(e, 1.0);
 }

@@ -100,6 +100,7 @@ impl LpvLookupPass {
                     texture_entry(8, wgpu::TextureSampleType::Uint),
                     storage_entry(9, S::COMPUTE, false),
                     storage_entry(10, S::COMPUTE, false),
+                    storage_entry(11, S::COMPUTE, false),
                 ],
             );
             LpvLookupPass {
@@ -268,8 +269,20 @@ impl LpvLookupPass {
                 entry(8, wgpu::BindingResource::TextureView(g.material)),
                 entry(9, direct.hdr().as_entire_binding()),
                 entry(10, self.indirect.as_entire_binding()),
+                entry(11, direct.irradiance().as_entire_binding()),
             ],
         }))
+    }
+
+    /// The composition pipeline and its layout, for views other than the camera's (the eye's
+    /// cube map, `crate::illuminant`).
+    pub(crate) fn compose_pipeline(&self) -> (&wgpu::ComputePipeline, &wgpu::BindGroupLayout) {
+        (&self.compose_pipeline, &self.compose_layout)
+    }
+
+    /// The grid uniform and the volumes of the last [`Self::encode_volumes`].
+    pub(crate) fn grid_and_volumes(&self) -> (&wgpu::Buffer, &wgpu::Buffer) {
+        (&self.grid, &self.volumes)
     }
 
     /// Records the composition: after `direct`'s frame, adds `ρ·E/π` per pixel to its HDR

@@ -23,6 +23,9 @@ struct View {
     right: vec4<f32>,
     up: vec4<f32>,
     size: vec4<u32>,
+    // RGB sky luminance; w = 1: add each pixel's indirect irradiance to
+    // `surface_e` (white balance asked for it).
+    sky: vec4<f32>,
 }
 
 const SH_C0: f32 = 0.2820948;
@@ -45,6 +48,9 @@ const PI: f32 = 3.14159265358979;
 @group(0) @binding(8) var g_material: texture_2d<u32>;
 @group(0) @binding(9) var<storage, read_write> hdr: array<f32>;
 @group(0) @binding(10) var<storage, read_write> indirect: array<f32>;
+// The irradiance before albedo per pixel (3 f32 at 3 i, lx): the shading's
+// direct E, to which compose adds the indirect E when view.sky.w = 1.
+@group(0) @binding(11) var<storage, read_write> surface_e: array<f32>;
 
 fn finite(x: f32) -> bool {
     return (bitcast<u32>(x) & 0x7f800000u) != 0x7f800000u;
@@ -196,7 +202,13 @@ fn compose(@builtin(global_invocation_id) id: vec3<u32>) {
         let p = view.eye.xyz + z * ray;
         let n = normalize(textureLoad(g_normal, px, 0).xyz);
         let albedo = textureLoad(g_albedo, px, 0).rgb;
-        l = albedo * irradiance(p, n) / PI;
+        let e = irradiance(p, n);
+        l = albedo * e / PI;
+        if (view.sky.w > 0.5) {
+            surface_e[3u * i] += e.r;
+            surface_e[3u * i + 1u] += e.g;
+            surface_e[3u * i + 2u] += e.b;
+        }
     }
     indirect[3u * i] = l.r;
     indirect[3u * i + 1u] = l.g;
@@ -204,4 +216,17 @@ fn compose(@builtin(global_invocation_id) id: vec3<u32>) {
     hdr[3u * i] += l.r;
     hdr[3u * i + 1u] += l.g;
     hdr[3u * i + 2u] += l.b;
+}
+
+// The indirect irradiance at the eye over the hemisphere around the view
+// direction (lx, RGB): the surfaces' own lookup (cascade blend, dampening)
+// at p = the eye position for a surface whose normal is the view direction,
+// the LPV form of the eye-centred estimate of Gruson, Ribardière & Cozot
+// (Pacific Graphics 2013); the mirror of `eyelight_lpv::eye_irradiance`.
+@compute @workgroup_size(1, 1, 1)
+fn eye_lpv() {
+    let e = irradiance(view.eye.xyz, view.forward.xyz);
+    out[0] = e.r;
+    out[1] = e.g;
+    out[2] = e.b;
 }
