@@ -283,12 +283,10 @@ fn surface_irradiance_of_a_plane_under_a_point_light_is_the_lit_weighted_i_cos_o
         "surface irradiance {:?} lx over {} pixels, closed form {want:?} over {plane}",
         s.mean, s.lit_pixels
     );
-    for c in 0..3 {
+    for (c, (got, want)) in s.mean.iter().zip(want).enumerate() {
         assert!(
-            (s.mean[c] - want[c]).abs() <= 1e-3 * want[c],
-            "channel {c}: {} vs {}",
-            s.mean[c],
-            want[c]
+            (got - want).abs() <= 1e-3 * want,
+            "channel {c}: {got} vs {want}"
         );
     }
     // The plane's far edge can fall either side of a pixel centre.

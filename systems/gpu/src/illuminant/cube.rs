@@ -369,6 +369,7 @@ impl EyeCube {
     /// Records the six faces at `camera`'s eye (lit by the `lights` lights of the frame
     /// `direct` encoded, looked up in the cascades the frame's composition used when
     /// `with_gi`) and their reduction. Returns the passes recorded.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn encode(
         &mut self,
         ctx: &GpuContext,

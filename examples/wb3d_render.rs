@@ -1,0 +1,290 @@
+//! The GPU renderer's illuminant evidence on the scenario frames: its cost per part per frame
+//! and how far the two eye-centred estimates are from each other and from the CPU path
+//! tracer, for BENCHMARKS.md:
+//!
+//! ```text
+//! cargo run --profile test --example wb3d_render -- [REPEATS] [EYE_SAMPLES]
+//! ```
+//!
+//! (defaults 7 and 16384). Frames: the scenarios of `wb3d_eval` (orange_room, atrium,
+//! cornell, bedroom, corridor), each at 10 %, 50 % and 90 % of the way through, rendered by
+//! `GpuRenderer` at 320×180 (the walkthrough's default size) with the default LPV.
+//!
+//! - **Cost**: the wall-clock time of `Renderer::render` (encode, submit, wait, read back)
+//!   of the same frame with one part asked for, minus the same without any (medians over
+//!   REPEATS renders after two warm-up renders; the repeated frame skips the LPV's injection
+//!   and propagation, so the base is the frame's lookup, shading and readback), per part and
+//!   for the eye cube map at 16², 32² (the default) and 64² texels per face.
+//! - **Difference**: the recovery angular error (degrees between RGB vectors, linear
+//!   Rec.709) between eye_lpv and eye_cube, and of each against the light reaching the eye
+//!   by the path tracer, `eyelight_reference::eye_irradiance` with every bounce (Russian
+//!   roulette), EYE_SAMPLES cosine-weighted directions, seed 2 (the truth of `wb3d_eval`).
+//!   The surface irradiance's error against the same truth is listed beside them (it
+//!   estimates the light the visible surfaces receive, not the light at the eye).
+//!
+//! Determinism: the first frame's evidence is rendered again by a fresh renderer and must
+//! have the same bits.
+
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+use eyelight::reference::{inputs_at, posed_scene};
+use eyelight::renderer::{FrameIlluminants, FrameInputs, GpuRenderer, IlluminantRequest, Renderer};
+use eyelight_reference::eye::eye_irradiance_with;
+use eyelight_reference::trace::Tracer;
+use eyelight_reference::{Bounces, Emitters};
+use eyelight_scene::Scene;
+use glam::Vec3;
+
+const SIZE: (u32, u32) = (320, 180);
+const SCENARIOS: [&str; 5] = ["orange_room", "atrium", "cornell", "bedroom", "corridor"];
+const FRACTIONS: [f64; 3] = [0.1, 0.5, 0.9];
+const CUBES: [u32; 3] = [16, 32, 64];
+
+fn angle(a: [f64; 3], b: [f64; 3]) -> f64 {
+    let dot = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let na = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+    let nb = (b[0] * b[0] + b[1] * b[1] + b[2] * b[2]).sqrt();
+    if na == 0.0 || nb == 0.0 {
+        return f64::NAN;
+    }
+    (dot / (na * nb)).clamp(-1.0, 1.0).acos().to_degrees()
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.retain(|x| x.is_finite());
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+fn worst(v: &[f64]) -> f64 {
+    v.iter()
+        .copied()
+        .filter(|x| x.is_finite())
+        .fold(0.0, f64::max)
+}
+
+/// Median wall-clock ms of `repeats` renders of `inputs` (after two warm-up renders).
+fn time(r: &mut GpuRenderer, inputs: &FrameInputs, repeats: u32) -> Result<f64> {
+    for _ in 0..2 {
+        r.render(inputs)?;
+    }
+    let mut ms = Vec::new();
+    for _ in 0..repeats {
+        let t = Instant::now();
+        r.render(inputs)?;
+        ms.push(t.elapsed().as_secs_f64() * 1e3);
+    }
+    Ok(median(ms))
+}
+
+fn ask(f: impl Fn(&mut IlluminantRequest)) -> IlluminantRequest {
+    let mut r = IlluminantRequest::default();
+    f(&mut r);
+    r
+}
+
+struct Frame {
+    label: String,
+    /// ms over the frame without evidence: mask, surface, eye_lpv, cube 16, 32, 64.
+    cost: [f64; 6],
+    base: f64,
+    lpv: [f64; 3],
+    cubes: [[f64; 3]; 3],
+    surface: [f64; 3],
+    truth: [f64; 3],
+}
+
+fn evaluate(scene: &Scene, inputs: &FrameInputs, repeats: u32, samples: u32) -> Result<Frame> {
+    let (w, h) = SIZE;
+    let mut r = GpuRenderer::new(scene, w, h)?;
+    let mut inputs = inputs.clone();
+    inputs.illuminants = IlluminantRequest::default();
+    let base = time(&mut r, &inputs, repeats)?;
+    let mut cost = [0.0; 6];
+    let parts = [
+        ask(|r| r.emitter_mask = true),
+        ask(|r| r.surface_irradiance = true),
+        ask(|r| r.eye_lpv = true),
+    ];
+    for (k, p) in parts.iter().enumerate() {
+        inputs.illuminants = *p;
+        cost[k] = time(&mut r, &inputs, repeats)? - base;
+    }
+    inputs.illuminants = ask(|r| {
+        r.eye_lpv = true;
+        r.surface_irradiance = true;
+    });
+    let ev = r.render(&inputs)?.illuminants;
+    let lpv = ev.eye_lpv.context("eye_lpv")?;
+    let surface = ev.surface_irradiance.context("surface")?;
+    let mut cubes = [[0.0; 3]; 3];
+    for (k, &n) in CUBES.iter().enumerate() {
+        r.set_eye_cube_size(n)?;
+        inputs.illuminants = ask(|r| r.eye_cube = true);
+        cost[3 + k] = time(&mut r, &inputs, repeats)? - base;
+        cubes[k] = r
+            .render(&inputs)?
+            .illuminants
+            .eye_cube
+            .context("eye_cube")?;
+    }
+    let posed = posed_scene(scene, &inputs);
+    let full = Tracer::new(&posed, &inputs.lights, Bounces::Full, Emitters::StandIns);
+    let eye = inputs.camera.position;
+    let forward = inputs.camera.rotation.normalize() * Vec3::NEG_Z;
+    let truth = eye_irradiance_with(&full, eye, forward, samples, 2)?.irradiance;
+    Ok(Frame {
+        label: String::new(),
+        cost,
+        base,
+        lpv,
+        cubes,
+        surface,
+        truth,
+    })
+}
+
+fn bits(e: &FrameIlluminants) -> Vec<u64> {
+    [e.eye_lpv, e.eye_cube, e.surface_irradiance]
+        .iter()
+        .flatten()
+        .flatten()
+        .map(|x| x.to_bits())
+        .chain(e.emitter_mask.iter().map(|&m| m as u64))
+        .collect()
+}
+
+fn main() -> Result<()> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let parse = |i: usize, default: u32, what: &str| -> Result<u32> {
+        match args.get(i) {
+            None => Ok(default),
+            Some(s) => match s.parse::<u32>() {
+                Ok(v) if v >= 1 => Ok(v),
+                _ => bail!("{what} '{s}': must be a whole number ≥ 1"),
+            },
+        }
+    };
+    let repeats = parse(0, 7, "REPEATS")?;
+    let samples = parse(1, 16384, "EYE_SAMPLES")?;
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut frames = Vec::new();
+    let mut first: Option<(Scene, FrameInputs)> = None;
+    let mut adapter = String::new();
+    for name in SCENARIOS {
+        let path = root.join(format!("assets/scenarios/{name}.ron"));
+        let (scenario, scene) =
+            eyelight::world::load(&path).with_context(|| format!("{}", path.display()))?;
+        for f in FRACTIONS {
+            let tick = (f * scenario.ticks() as f64) as u64;
+            let inputs = inputs_at(&scenario, &scene, tick)
+                .with_context(|| format!("{name}: tick {tick} is past the end"))?;
+            let mut frame = evaluate(&scene, &inputs, repeats, samples)?;
+            frame.label = format!("{name} tick {tick}");
+            eprintln!(
+                "{}: base {:.1} ms, costs {:?}",
+                frame.label, frame.base, frame.cost
+            );
+            if first.is_none() {
+                adapter = GpuRenderer::new(&scene, 8, 8)?.adapter();
+                first = Some((scene.clone(), inputs));
+            }
+            frames.push(frame);
+        }
+    }
+    let (scene, mut inputs) = first.context("no frame")?;
+    inputs.illuminants = IlluminantRequest {
+        eye_lpv: true,
+        eye_cube: true,
+        surface_irradiance: true,
+        emitter_mask: true,
+    };
+    let once = GpuRenderer::new(&scene, SIZE.0, SIZE.1)?.render(&inputs)?;
+    let twice = GpuRenderer::new(&scene, SIZE.0, SIZE.1)?.render(&inputs)?;
+    let identical = bits(&once.illuminants) == bits(&twice.illuminants);
+
+    println!(
+        "Adapter: {adapter}. {} frames ({} scenarios × {} ticks) at {}×{}, {repeats} timed renders each; truth: the path tracer's eye irradiance, every bounce, {samples} directions.\n",
+        frames.len(),
+        SCENARIOS.len(),
+        FRACTIONS.len(),
+        SIZE.0,
+        SIZE.1
+    );
+    println!("Cost per frame over a frame without evidence (ms, median over frames; the frame itself: {:.1} ms):\n", median(frames.iter().map(|f| f.base).collect()));
+    println!("| part | median ms | worst ms |");
+    println!("|---|---:|---:|");
+    let names = [
+        "emitter mask",
+        "surface irradiance",
+        "eye_lpv",
+        "eye_cube 6×16²",
+        "eye_cube 6×32² (default)",
+        "eye_cube 6×64²",
+    ];
+    for (k, name) in names.iter().enumerate() {
+        let v: Vec<f64> = frames.iter().map(|f| f.cost[k]).collect();
+        println!("| {name} | {:.2} | {:.2} |", median(v.clone()), worst(&v));
+    }
+    println!("\nRecovery angular error (degrees):\n");
+    println!("| pair | median | worst |");
+    println!("|---|---:|---:|");
+    let mut rows: Vec<(String, Vec<f64>)> = vec![
+        (
+            "eye_lpv vs eye_cube 32²".into(),
+            frames.iter().map(|f| angle(f.lpv, f.cubes[1])).collect(),
+        ),
+        (
+            "eye_lpv vs path tracer".into(),
+            frames.iter().map(|f| angle(f.lpv, f.truth)).collect(),
+        ),
+    ];
+    for (k, n) in CUBES.iter().enumerate() {
+        rows.push((
+            format!("eye_cube {n}² vs path tracer"),
+            frames.iter().map(|f| angle(f.cubes[k], f.truth)).collect(),
+        ));
+    }
+    rows.push((
+        "surface irradiance vs path tracer".into(),
+        frames.iter().map(|f| angle(f.surface, f.truth)).collect(),
+    ));
+    for (name, v) in &rows {
+        println!("| {name} | {:.2} | {:.2} |", median(v.clone()), worst(v));
+    }
+    println!("\nPer frame (degrees against the path tracer; lx of the truth's luminance):\n");
+    println!("| frame | truth Y, lx | eye_lpv Y, lx | eye_cube 32² Y, lx | eye_lpv | eye_cube 32² | lpv vs cube | surface |");
+    println!("|---|---:|---:|---:|---:|---:|---:|---:|");
+    let y = |c: [f64; 3]| 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+    for f in &frames {
+        println!(
+            "| {} | {:.3} | {:.3} | {:.3} | {:.2} | {:.2} | {:.2} | {:.2} |",
+            f.label,
+            y(f.truth),
+            y(f.lpv),
+            y(f.cubes[1]),
+            angle(f.lpv, f.truth),
+            angle(f.cubes[1], f.truth),
+            angle(f.lpv, f.cubes[1]),
+            angle(f.surface, f.truth)
+        );
+    }
+    println!(
+        "\nBit-identical evidence from a fresh renderer (first frame, every part): {}",
+        if identical { "yes" } else { "NO" }
+    );
+    if !identical {
+        bail!("the evidence differs between two renderers");
+    }
+    Ok(())
+}
