@@ -10,11 +10,15 @@
 //! cornell, bedroom, corridor), each at 10 %, 50 % and 90 % of the way through, rendered by
 //! `GpuRenderer` at 320×180 (the walkthrough's default size) with the default LPV.
 //!
-//! - **Cost**: the wall-clock time of `Renderer::render` (encode, submit, wait, read back)
-//!   of the same frame with one part asked for, minus the same without any (medians over
-//!   REPEATS renders after two warm-up renders; the repeated frame skips the LPV's injection
-//!   and propagation, so the base is the frame's lookup, shading and readback), per part and
-//!   for the eye cube map at 16², 32² (the default) and 64² texels per face.
+//! - **Cost**: per part, the wall-clock time of its passes alone over a frame already on
+//!   the device (the renderer's own passes, `eyelight_gpu::illuminant::IlluminantPass`, built
+//!   as `GpuRenderer` builds them): encode, submit, wait and read its few numbers back;
+//!   median of REPEATS runs after two warm-up runs, for each part and for the eye cube map at
+//!   16², 32² (the default) and 64² texels per face; beside it, the frame itself (direct,
+//!   LPV lookup and composition, readback; the repeated frame skips injection and
+//!   propagation) and an empty submit-and-wait. Not included: the surface irradiance's
+//!   per-pixel write in the shading and composition passes (12 bytes per pixel; too small
+//!   against this machine's noise to time as a difference of frames).
 //! - **Difference**: the recovery angular error (degrees between RGB vectors, linear
 //!   Rec.709) between eye_lpv and eye_cube, and of each against the light reaching the eye
 //!   by the path tracer, `eyelight_reference::eye_irradiance` with every bounce (Russian
@@ -30,7 +34,16 @@ use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use eyelight::reference::{inputs_at, posed_scene};
-use eyelight::renderer::{FrameIlluminants, FrameInputs, GpuRenderer, IlluminantRequest, Renderer};
+use eyelight::renderer::{
+    emissive_flux_bound, gpu_camera, gpu_light, pose_matrix, scene_data, FrameIlluminants,
+    FrameInputs, GpuRenderer, IlluminantRequest, ObjectIndex, Renderer,
+};
+use eyelight_gpu::frame::ObjectTransform;
+use eyelight_gpu::illuminant::{IlluminantPass, Parts};
+use eyelight_gpu::{
+    Camera as GpuCamera, DirectRenderer, GiPasses, GiSettings, GpuContext, Light as GpuLight,
+    SceneBinding, SceneBuffers,
+};
 use eyelight_reference::eye::eye_irradiance_with;
 use eyelight_reference::trace::Tracer;
 use eyelight_reference::{Bounces, Emitters};
@@ -73,18 +86,167 @@ fn worst(v: &[f64]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Median wall-clock ms of `repeats` renders of `inputs` (after two warm-up renders).
-fn time(r: &mut GpuRenderer, inputs: &FrameInputs, repeats: u32) -> Result<f64> {
+/// Median wall-clock ms of `repeats` runs of `f` (after two warm-up runs).
+fn time(repeats: u32, mut f: impl FnMut() -> Result<()>) -> Result<f64> {
     for _ in 0..2 {
-        r.render(inputs)?;
+        f()?;
     }
     let mut ms = Vec::new();
     for _ in 0..repeats {
         let t = Instant::now();
-        r.render(inputs)?;
+        f()?;
         ms.push(t.elapsed().as_secs_f64() * 1e3);
     }
     Ok(median(ms))
+}
+
+/// A frame's passes built as `GpuRenderer` builds them, with evidence passes for each cube
+/// size, to time each part's passes alone.
+struct Bench {
+    ctx: GpuContext,
+    direct: DirectRenderer,
+    buffers: SceneBuffers,
+    binding: SceneBinding,
+    gi: GiPasses,
+    passes: Vec<IlluminantPass>,
+    lights: Vec<GpuLight>,
+    camera: GpuCamera,
+    transforms: Vec<ObjectTransform>,
+}
+
+impl Bench {
+    fn new(scene: &Scene, inputs: &FrameInputs) -> Result<Bench> {
+        let (w, h) = SIZE;
+        let ctx = GpuContext::new()?;
+        let objects = ObjectIndex::of(scene);
+        let data = scene_data(scene, &objects);
+        let buffers = SceneBuffers::new(&ctx, &data)?;
+        let mut direct = DirectRenderer::new(&ctx, w, h)?;
+        direct.set_sky(scene.sky.unwrap_or([0.0; 3]));
+        let binding = direct.bind(&ctx, &buffers);
+        let gi = GiPasses::new(
+            &ctx,
+            &direct,
+            &buffers,
+            GiSettings::default(),
+            emissive_flux_bound(&data),
+        )?;
+        let passes = CUBES
+            .iter()
+            .map(|&n| IlluminantPass::new(&ctx, &direct, &buffers, Some(&gi), n))
+            .collect::<Result<Vec<_>, _>>()?;
+        let transforms: Vec<ObjectTransform> = inputs
+            .objects
+            .iter()
+            .zip(&objects.pivots)
+            .map(|(p, &pivot)| ObjectTransform::new(pose_matrix(p, pivot)))
+            .collect();
+        buffers.update_objects(&ctx, &transforms)?;
+        let far = scene
+            .bounds()
+            .map_or(1000.0, |b| (4.0 * b.size().length()).max(100.0));
+        Ok(Bench {
+            lights: inputs
+                .lights
+                .iter()
+                .map(|l| gpu_light(l, &objects))
+                .collect(),
+            camera: gpu_camera(&inputs.camera, far),
+            ctx,
+            direct,
+            buffers,
+            binding,
+            gi,
+            passes,
+            transforms,
+        })
+    }
+
+    /// The frame without evidence (direct, LPV, readback), with the irradiance output on so
+    /// that the surface part can follow.
+    fn frame(&mut self) -> Result<()> {
+        let ctx = &self.ctx;
+        self.direct.set_irradiance_output(true);
+        let mut enc = ctx.device.create_command_encoder(&Default::default());
+        let mut report = self.direct.encode(
+            ctx,
+            &mut enc,
+            &self.buffers,
+            &self.binding,
+            &self.camera,
+            &self.lights,
+        )?;
+        let c = &self.camera;
+        let cam: Vec<f32> = [
+            c.position.to_array(),
+            c.forward.to_array(),
+            c.up.to_array(),
+            [c.fov_y, c.near, c.far],
+        ]
+        .concat();
+        let cascades = self.gi.settings().config.cascades_around(c.position)?;
+        enc = self.gi.encode(
+            ctx,
+            enc,
+            &self.buffers,
+            &self.lights,
+            &cascades,
+            bytemuck::cast_slice(&self.transforms),
+            bytemuck::cast_slice(&cam),
+            &mut report,
+        )?;
+        self.direct.submit_with_readback(ctx, enc);
+        self.direct.read_frame(ctx)?;
+        self.gi.finish(ctx, &mut report)?;
+        Ok(())
+    }
+
+    /// The passes of `parts` alone (pass `k`'s cube size) over the frame on the device.
+    fn part(&mut self, k: usize, parts: Parts) -> Result<()> {
+        let ctx = &self.ctx;
+        let mut enc = ctx.device.create_command_encoder(&Default::default());
+        self.passes[k].encode(
+            ctx,
+            &mut enc,
+            &self.direct,
+            &self.buffers,
+            Some(&self.gi),
+            &self.camera,
+            self.lights.len() as u32,
+            parts,
+        )?;
+        ctx.queue.submit([enc.finish()]);
+        self.passes[k].read(ctx)?;
+        Ok(())
+    }
+
+    /// Costs (ms): the frame, an empty submit-and-wait, and each part's passes.
+    fn costs(&mut self, repeats: u32) -> Result<(f64, f64, [f64; 6])> {
+        let frame = time(repeats, || self.frame())?;
+        let empty = time(repeats, || {
+            let enc = self.ctx.device.create_command_encoder(&Default::default());
+            self.ctx.queue.submit([enc.finish()]);
+            Ok(self.ctx.wait()?)
+        })?;
+        let one = |f: fn(&mut Parts)| {
+            let mut p = Parts::default();
+            f(&mut p);
+            p
+        };
+        let parts = [
+            one(|p| p.emitter_mask = true),
+            one(|p| p.surface_irradiance = true),
+            one(|p| p.eye_lpv = true),
+        ];
+        let mut cost = [0.0; 6];
+        for (k, p) in parts.into_iter().enumerate() {
+            cost[k] = time(repeats, || self.part(1, p))?;
+        }
+        for k in 0..CUBES.len() {
+            cost[3 + k] = time(repeats, || self.part(k, one(|p| p.eye_cube = true)))?;
+        }
+        Ok((frame, empty, cost))
+    }
 }
 
 fn ask(f: impl Fn(&mut IlluminantRequest)) -> IlluminantRequest {
@@ -95,9 +257,11 @@ fn ask(f: impl Fn(&mut IlluminantRequest)) -> IlluminantRequest {
 
 struct Frame {
     label: String,
-    /// ms over the frame without evidence: mask, surface, eye_lpv, cube 16, 32, 64.
+    /// ms of each part's passes alone: mask, surface, eye_lpv, cube 16, 32, 64.
     cost: [f64; 6],
+    /// ms of the frame without evidence, and of an empty submit-and-wait.
     base: f64,
+    empty: f64,
     lpv: [f64; 3],
     cubes: [[f64; 3]; 3],
     surface: [f64; 3],
@@ -106,20 +270,9 @@ struct Frame {
 
 fn evaluate(scene: &Scene, inputs: &FrameInputs, repeats: u32, samples: u32) -> Result<Frame> {
     let (w, h) = SIZE;
+    let (base, empty, cost) = Bench::new(scene, inputs)?.costs(repeats)?;
     let mut r = GpuRenderer::new(scene, w, h)?;
     let mut inputs = inputs.clone();
-    inputs.illuminants = IlluminantRequest::default();
-    let base = time(&mut r, &inputs, repeats)?;
-    let mut cost = [0.0; 6];
-    let parts = [
-        ask(|r| r.emitter_mask = true),
-        ask(|r| r.surface_irradiance = true),
-        ask(|r| r.eye_lpv = true),
-    ];
-    for (k, p) in parts.iter().enumerate() {
-        inputs.illuminants = *p;
-        cost[k] = time(&mut r, &inputs, repeats)? - base;
-    }
     inputs.illuminants = ask(|r| {
         r.eye_lpv = true;
         r.surface_irradiance = true;
@@ -131,7 +284,6 @@ fn evaluate(scene: &Scene, inputs: &FrameInputs, repeats: u32, samples: u32) -> 
     for (k, &n) in CUBES.iter().enumerate() {
         r.set_eye_cube_size(n)?;
         inputs.illuminants = ask(|r| r.eye_cube = true);
-        cost[3 + k] = time(&mut r, &inputs, repeats)? - base;
         cubes[k] = r
             .render(&inputs)?
             .illuminants
@@ -147,6 +299,7 @@ fn evaluate(scene: &Scene, inputs: &FrameInputs, repeats: u32, samples: u32) -> 
         label: String::new(),
         cost,
         base,
+        empty,
         lpv,
         cubes,
         surface,
@@ -192,8 +345,8 @@ fn main() -> Result<()> {
             let mut frame = evaluate(&scene, &inputs, repeats, samples)?;
             frame.label = format!("{name} tick {tick}");
             eprintln!(
-                "{}: base {:.1} ms, costs {:?}",
-                frame.label, frame.base, frame.cost
+                "{}: frame {:.1} ms, empty submit {:.2} ms, parts {:?} ms",
+                frame.label, frame.base, frame.empty, frame.cost
             );
             if first.is_none() {
                 adapter = GpuRenderer::new(&scene, 8, 8)?.adapter();
@@ -221,7 +374,11 @@ fn main() -> Result<()> {
         SIZE.0,
         SIZE.1
     );
-    println!("Cost per frame over a frame without evidence (ms, median over frames; the frame itself: {:.1} ms):\n", median(frames.iter().map(|f| f.base).collect()));
+    println!(
+        "Cost per frame of each part's passes alone, submitted, waited for and read back (ms, median and worst over the frames; the frame itself without evidence: {:.1} ms median; an empty submit-and-wait: {:.2} ms):\n",
+        median(frames.iter().map(|f| f.base).collect()),
+        median(frames.iter().map(|f| f.empty).collect())
+    );
     println!("| part | median ms | worst ms |");
     println!("|---|---:|---:|");
     let names = [

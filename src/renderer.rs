@@ -85,8 +85,11 @@ pub struct FrameIlluminants {
     /// GPU renderer without indirect light cannot make it (an error).
     pub eye_lpv: Option<[f64; 3]>,
     /// The same irradiance from a small cube map rendered at the eye
-    /// (6 × 32² texels, view-aligned, the frame's own direct and indirect
-    /// shading; exact texel solid angles), plus the same punctual part.
+    /// (6 × N² texels, N = 32 unless [`GpuRenderer::set_eye_cube_size`]
+    /// says otherwise; view-aligned; the frame's own direct and indirect
+    /// shading; exact texel solid angles), plus the same punctual part. The
+    /// emission of a lamp's object is left out of the cube's texels: the
+    /// lamp reaches the eye as its punctual stand-in.
     pub eye_cube: Option<[f64; 3]>,
     /// The irradiance before albedo (direct plus indirect, lx) averaged
     /// over the visible lit surfaces (after Wilkie & Weidlich, EGSR 2009):
