@@ -58,10 +58,10 @@
 //! not depend on the eye). Per estimator: the chromaticity change of the
 //! displayed (adapted) white per second, `|Δxy| / Δt` between consecutive
 //! ticks (CIE 1931 xy; ticks after a camera cut, where the eye snaps on
-//! purpose, left out), median and largest over every tick of every
-//! scenario; and the integrated order against the default for `eye-cube`:
-//! the relative difference of the cone adaptation luminance, median and
-//! largest per scenario. Written to OUT: `wb3d_errors.png` (the angular
+//! purpose, left out), median, 95th percentile (nearest rank) and largest
+//! over every tick of every scenario; and the integrated order against the
+//! default for `eye-cube`: the relative difference of the cone adaptation
+//! luminance, median and largest per scenario. Written to OUT: `wb3d_errors.png` (the angular
 //! error of each estimator per frame), `wb3d_white.png` (the displayed
 //! white's x over the atrium's walkthrough per estimator) and
 //! `wb3d_side_by_side.png` (the display frame of [`PICTURE`] under no
@@ -116,9 +116,9 @@ const GPU_NAMES: [&str; 9] = [
     "GPU frame: grey world",
     "GPU frame: shades of grey",
     "GPU frame: white patch",
-    "GPU frame: grey world, renderer's mask",
-    "GPU frame: shades of grey, renderer's mask",
-    "GPU frame: white patch, renderer's mask",
+    "GPU frame: grey world, renderer mask",
+    "GPU frame: shades of grey, renderer mask",
+    "GPU frame: white patch, renderer mask",
     "eye-lpv (LPV at the eye)",
     "eye-cube (cube map at the eye)",
     "surface-irradiance (before albedo)",
@@ -549,6 +549,16 @@ fn median(mut v: Vec<f64>) -> f64 {
     }
 }
 
+/// The `q` quantile (nearest rank: the value at rank `⌈q·n⌉`), NaN of none.
+fn percentile(mut v: Vec<f64>, q: f64) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    let rank = ((q * v.len() as f64).ceil() as usize).clamp(1, v.len());
+    v[rank - 1]
+}
+
 fn worst(v: &[f64]) -> f64 {
     v.iter().copied().fold(0.0, f64::max)
 }
@@ -898,16 +908,16 @@ fn main() -> Result<()> {
         "\nThe displayed white in the walkthrough replays ({hz} Hz, every tick of every scenario, GPU frames, the temporal white balance's defaults): |Δxy|/Δt, CIE 1931 xy per second (ticks after a cut left out).\n"
     );
     println!(
-        "| estimator | median | largest | largest per scenario ({}) |",
+        "| estimator | median | 95th percentile | largest | largest per scenario ({}) |",
         SCENARIOS.join(", ")
     );
-    println!("|---|---:|---:|---|");
+    println!("|---|---:|---:|---:|---|");
     for (j, (label, est, masked)) in WALKS.iter().enumerate() {
         if est.is_none() {
             continue;
         }
         if !av.has(Part::of_walk(*est, *masked)) {
-            println!("| {label} | not available | | |");
+            println!("| {label} | not available | | | |");
             continue;
         }
         let mut all = Vec::new();
@@ -921,8 +931,9 @@ fn main() -> Result<()> {
             all.extend(r);
         }
         println!(
-            "| {label} | {:.4} | {:.4} | {} |",
+            "| {label} | {:.4} | {:.4} | {:.4} | {} |",
             median(all.clone()),
+            percentile(all.clone(), 0.95),
             worst(&all),
             per.join(", ")
         );
@@ -983,7 +994,16 @@ fn main() -> Result<()> {
         x_label: "frame (5 scenarios x 4 ticks, in table order)".into(),
         y_label: "angular error, degrees".into(),
         x_range: Some((0.0, frames.len() as f64 + 1.0)),
-        y_range: None,
+        // Headroom above the data for the legend.
+        y_range: Some((
+            0.0,
+            2.2 * worst(
+                &error_series
+                    .iter()
+                    .flat_map(|s| s.1.clone())
+                    .collect::<Vec<_>>(),
+            ),
+        )),
         series: Vec::new(),
         bands: Vec::new(),
     };
