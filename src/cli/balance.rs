@@ -1,10 +1,11 @@
 //! `eyelight balance IN OUT [--estimator NAME | --illuminant x,y | --illuminant-xyz X,Y,Z |
-//! --cct K] [--cat NAME] [--target …] [--degree D|auto] [--two-step] [--print]`.
+//! --cct K] [--cat NAME] [--target …] [--degree D|auto] [--two-step] [--print] [--gpu]`.
 
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use anyhow::Context;
 use clap::{ArgGroup, Args};
 
 use eyelight_color::{xy_to_cct_mccamy, AdaptationMode, Cat, ChromaticAdaptation, Surround, Xy};
@@ -145,6 +146,13 @@ pub struct BalanceArgs {
     /// Refuse input images that declare more pixels than this.
     #[arg(long, default_value_t = DEFAULT_MAX_PIXELS)]
     pub max_pixels: u64,
+    /// Run the estimate, the log-average of `--degree auto` and the
+    /// correction matrix's application on the GPU (wgpu; Mesa lavapipe
+    /// where there is no GPU): every estimator and option, the same output
+    /// to within 1e-5 relative of each value (the estimate agrees to about
+    /// 1e-7; the matrix is made on the CPU).
+    #[arg(long)]
+    pub gpu: bool,
 }
 
 fn parse_surround(s: &str) -> anyhow::Result<Surround> {
@@ -278,26 +286,46 @@ pub fn run(args: &BalanceArgs) -> anyhow::Result<ExitCode> {
         },
     };
 
+    let mut gpu = match args.gpu {
+        true => {
+            let ctx = eyelight_gpu::GpuContext::new()?;
+            let still =
+                eyelight_gpu::visual::StillBalance::new(&ctx, img.width, img.height, &img.pixels)
+                    .with_context(|| format!("{shown}: --gpu"))?;
+            Some((ctx, still))
+        }
+        false => None,
+    };
     let (est, how) = match explicit {
         Some(e) => (e, "given".to_string()),
         None => {
-            let view = ImageView::new(img.width as usize, img.height as usize, &img.pixels)?;
-            let e = estimate(
-                &view,
-                &estimator,
-                &EstimateOptions { clip },
-                &mut Scratch::default(),
-            )?;
+            let e = match &mut gpu {
+                Some((ctx, still)) => still.estimate(ctx, &estimator, clip)?,
+                None => {
+                    let view =
+                        ImageView::new(img.width as usize, img.height as usize, &img.pixels)?;
+                    estimate(
+                        &view,
+                        &estimator,
+                        &EstimateOptions { clip },
+                        &mut Scratch::default(),
+                    )?
+                }
+            };
             (
                 e,
                 format!("{} ({})", estimator.name(), estimator.describe()),
             )
         }
     };
-    let la = if matches!(degree, Degree::Auto(_)) {
-        luminance_stats(&img.pixels, StatsOptions::default()).log_average
-    } else {
-        f64::NAN
+    let la = match (&degree, &gpu) {
+        (Degree::Auto(_), Some((ctx, still))) => {
+            still.log_average(ctx, StatsOptions::default().delta)?
+        }
+        (Degree::Auto(_), None) => {
+            luminance_stats(&img.pixels, StatsOptions::default()).log_average
+        }
+        _ => f64::NAN,
     };
     if matches!(degree, Degree::Auto(_)) && img.calibration != Calibration::Absolute {
         eprintln!(
@@ -361,7 +389,10 @@ pub fn run(args: &BalanceArgs) -> anyhow::Result<ExitCode> {
             writeln!(out, "  {:>12.8} {:>12.8} {:>12.8}", r[0], r[1], r[2])?;
         }
     }
-    apply(&corr.matrix_f32, &mut img.pixels);
+    match &gpu {
+        Some((ctx, still)) => img.pixels = still.apply(ctx, &corr.matrix_f32)?,
+        None => apply(&corr.matrix_f32, &mut img.pixels),
+    }
     let wopts = WriteOptions {
         exr: if args.half {
             ExrPrecision::Half

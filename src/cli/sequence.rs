@@ -96,6 +96,14 @@ pub struct SequenceArgs {
     /// Also write each display frame as linear EXR.
     #[arg(long)]
     pub exr: bool,
+    /// Run the per-frame passes on the GPU (wgpu; Mesa lavapipe where there
+    /// is no GPU) through the visual system: statistics, white-balance
+    /// estimate and matrix, tone mapping; the adaptation models stay on the
+    /// CPU (per-frame scalars). The same frames to within 1e-4 of the
+    /// display value: the GPU operators (`eyelight tonemap --help`), every
+    /// model but engine (its histogram metering), RGB frames of one size.
+    #[arg(long)]
+    pub gpu: bool,
     #[command(flatten)]
     pub options: OperatorOptions,
 }
@@ -129,6 +137,21 @@ pub fn run(args: &SequenceArgs) -> anyhow::Result<ExitCode> {
         Err(e) => return Ok(super::tonemap::refuse(e)),
     };
     let kind: ModelKind = args.model.parse()?;
+    if args.gpu {
+        if !eyelight_gpu::visual::GPU_OPERATORS.contains(&args.op.as_str()) {
+            return Ok(super::tonemap::refuse(format!(
+                "--gpu does not apply to --op {}: the GPU passes have {}",
+                args.op,
+                eyelight_gpu::visual::GPU_OPERATORS.join(", ")
+            )));
+        }
+        if kind == ModelKind::Engine {
+            return Ok(super::tonemap::refuse(
+                "--gpu does not apply to --model engine: its histogram metering reads the whole \
+                 luminance histogram, which the GPU passes keep on the device",
+            ));
+        }
+    }
     let step = step_ns(args.hz).with_context(|| {
         format!(
             "--hz {}: must be a number of ticks per second in [{:e}, {:e}]",
@@ -178,6 +201,29 @@ pub fn run(args: &SequenceArgs) -> anyhow::Result<ExitCode> {
             images.insert(path.clone(), img);
         }
     }
+    if args.gpu {
+        let (p0, first) = (&plan[0].0, &images[&plan[0].0]);
+        for (path, _) in &plan {
+            let img = &images[path];
+            if img.alpha.is_some() {
+                anyhow::bail!(
+                    "{}: --gpu maps RGB frames; this one has alpha (drop --gpu)",
+                    path.display()
+                );
+            }
+            if (img.width, img.height) != (first.width, first.height) {
+                anyhow::bail!(
+                    "{}: --gpu needs frames of one size: this one is {}×{}, {} is {}×{}",
+                    path.display(),
+                    img.width,
+                    img.height,
+                    p0.display(),
+                    first.width,
+                    first.height
+                );
+            }
+        }
+    }
     let estimator = match &args.balance {
         Some(name) => Some(Estimator::from_name(name, None, None, None)?),
         None => None,
@@ -205,17 +251,34 @@ pub fn run(args: &SequenceArgs) -> anyhow::Result<ExitCode> {
     }
     let kf = k as f32;
 
-    let mut pipeline = Pipeline::new(
-        build(&args.op, &params)?,
-        PipelineOptions {
-            color: ColorOptions {
-                saturation: args.saturation,
-                gamut: args.gamut,
-            },
-            calibrate: Calibrate::Off,
-            ..PipelineOptions::default()
+    let pipeline_options = PipelineOptions {
+        color: ColorOptions {
+            saturation: args.saturation,
+            gamut: args.gamut,
         },
-    );
+        calibrate: Calibrate::Off,
+        ..PipelineOptions::default()
+    };
+    let mut pipeline = Pipeline::new(build(&args.op, &params)?, pipeline_options);
+    let mut gpu = match args.gpu {
+        true => Some(GpuSequence::new(
+            first,
+            eyelight_gpu::VisualSettings {
+                operator: args.op.clone(),
+                params: params.clone(),
+                pipeline: pipeline_options,
+                adaptation: None,
+                white_balance: estimator.map(|e| eyelight_gpu::WhiteBalanceSettings {
+                    estimator: e,
+                    temporal: Some(TemporalParams::default()),
+                    ..Default::default()
+                }),
+                encoding: eyelight_gpu::DisplayEncoding::Linear,
+                target_format: None,
+            },
+        )?),
+        false => None,
+    };
     let wb_params = TemporalParams::default();
     let d65 = eyelight_color::white::D65.to_xyz()?;
     let mut wb_scratch = Scratch::default();
@@ -233,10 +296,14 @@ pub fn run(args: &SequenceArgs) -> anyhow::Result<ExitCode> {
         for _ in 0..*hold {
             scene.clear();
             scene.extend(img.pixels.iter().map(|p| [p[0] * kf, p[1] * kf, p[2] * kf]));
-            let stats = luminance_stats(&scene, StatsOptions::default());
-            let scot = scotopic_log_average(&scene, stats.delta);
-            let stim =
-                Stimulus::from_luminance_stats(&stats, Some(scot), PercentileFilter::default());
+            let stim = match &mut gpu {
+                Some(g) => g.stimulus(&scene)?,
+                None => {
+                    let stats = luminance_stats(&scene, StatsOptions::default());
+                    let scot = scotopic_log_average(&scene, stats.delta);
+                    Stimulus::from_luminance_stats(&stats, Some(scot), PercentileFilter::default())
+                }
+            };
             let cut = args.cut_at.contains(&index);
             adapter = Some(match adapter {
                 None => Adapter::new(kind, &stim),
@@ -245,7 +312,11 @@ pub fn run(args: &SequenceArgs) -> anyhow::Result<ExitCode> {
             });
             let a = adapter.as_ref().expect("set above");
             let mut wb_xy = None;
-            if let Some(est) = &estimator {
+            if let Some(g) = &mut gpu {
+                let (d, white) = g.frame(cut, dt, a)?;
+                display = d;
+                wb_xy = white;
+            } else if let Some(est) = &estimator {
                 let view = ImageView::new(img.width as usize, img.height as usize, &scene)?;
                 let e = estimate(&view, est, &EstimateOptions::default(), &mut wb_scratch)?;
                 let state = match wb {
@@ -260,17 +331,22 @@ pub fn run(args: &SequenceArgs) -> anyhow::Result<ExitCode> {
                 wb_xy = Some(state.white());
                 wb = Some(state);
             }
-            let frame = Frame::new(img.width as usize, img.height as usize, &scene)
-                .context("image size does not match its pixels")?;
-            display.resize(scene.len(), [0.0; 3]);
-            // Premultiplied colour is mapped as its straight colour and
-            // premultiplied again: the frame is the result over black.
-            match &img.alpha {
-                Some(alpha) => {
-                    pipeline.run_premultiplied(&frame, alpha, Some(a.adaptation()), &mut display)
-                }
-                None => pipeline.run(&frame, Some(a.adaptation()), &mut display),
-            };
+            if gpu.is_none() {
+                let frame = Frame::new(img.width as usize, img.height as usize, &scene)
+                    .context("image size does not match its pixels")?;
+                display.resize(scene.len(), [0.0; 3]);
+                // Premultiplied colour is mapped as its straight colour and
+                // premultiplied again: the frame is the result over black.
+                match &img.alpha {
+                    Some(alpha) => pipeline.run_premultiplied(
+                        &frame,
+                        alpha,
+                        Some(a.adaptation()),
+                        &mut display,
+                    ),
+                    None => pipeline.run(&frame, Some(a.adaptation()), &mut display),
+                };
+            }
             let mut out =
                 HdrImage::from_pixels(img.width, img.height, std::mem::take(&mut display));
             out.calibration = Calibration::Display;
@@ -320,4 +396,75 @@ pub fn run(args: &SequenceArgs) -> anyhow::Result<ExitCode> {
         args.out.display()
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// `--gpu`: the visual system on the device, with the statistics of the
+/// unbalanced scene the stimulus is made of (as on the CPU, the models
+/// adapt to the scene, not to the balanced frame).
+struct GpuSequence {
+    ctx: eyelight_gpu::GpuContext,
+    visual: eyelight_gpu::VisualSystem,
+    stats: eyelight_gpu::LuminanceStatsPass,
+    wb: eyelight_gpu::visual::WhiteBalancePass,
+    scotopic_group: eyelight_gpu::wgpu::BindGroup,
+    pixels: u32,
+}
+
+impl GpuSequence {
+    fn new(
+        first: &HdrImage,
+        settings: eyelight_gpu::VisualSettings,
+    ) -> anyhow::Result<GpuSequence> {
+        let ctx = eyelight_gpu::GpuContext::new()?;
+        let (w, h) = (first.width, first.height);
+        let visual = eyelight_gpu::VisualSystem::new(&ctx.device, &ctx.queue, w, h, settings)?;
+        let pixels = w * h;
+        let stats = eyelight_gpu::LuminanceStatsPass::new(&ctx, pixels)?;
+        let mut wb = eyelight_gpu::visual::WhiteBalancePass::new(&ctx, pixels)?;
+        let scotopic_group = wb.bind(&ctx, stats.input());
+        Ok(GpuSequence {
+            ctx,
+            visual,
+            stats,
+            wb,
+            scotopic_group,
+            pixels,
+        })
+    }
+
+    /// The stimulus of the scene frame from the GPU statistics: photopic
+    /// and scotopic log-averages (δ of `StatsOptions::default()`). The
+    /// metered value is the photopic log-average: only the engine model
+    /// reads it, and `--gpu` refuses that model. Also uploads the scene as
+    /// the visual system's next input.
+    fn stimulus(&mut self, scene: &[[f32; 3]]) -> anyhow::Result<Stimulus> {
+        let delta = StatsOptions::default().delta;
+        let s = self.stats.run(&self.ctx, scene, delta)?;
+        let scot =
+            self.wb
+                .scotopic_log_average(&self.ctx, &self.scotopic_group, self.pixels, delta)?;
+        self.visual.upload(scene)?;
+        Ok(Stimulus {
+            photopic: s.log_average,
+            scotopic: scot,
+            metered: s.log_average,
+        })
+    }
+
+    /// One frame of the visual system with the CPU model's adaptation:
+    /// the display pixels (linear) and the adapted white.
+    fn frame(
+        &mut self,
+        cut: bool,
+        dt: f64,
+        a: &Adapter,
+    ) -> anyhow::Result<(Vec<[f32; 3]>, Option<eyelight_color::Xy>)> {
+        if cut {
+            self.visual.cut();
+        }
+        self.visual.measure(dt)?;
+        self.visual.adapt_with(a.adaptation(), Some(a.readout()))?;
+        let white = self.visual.present(None)?.white;
+        Ok((self.visual.read_display()?, white))
+    }
 }

@@ -65,7 +65,10 @@ fn bench(c: &mut Criterion) {
         Estimator::WhitePatch { percentile: 99.5 },
     ] {
         g.bench_function(format!("gpu wb {}", e.name()), |b| {
-            b.iter(|| wb.estimate(&ctx, &group, n, &e, f32::INFINITY).unwrap())
+            b.iter(|| {
+                wb.estimate(&ctx, &group, (W as u32, H as u32), &e, f32::INFINITY)
+                    .unwrap()
+            })
         });
     }
 

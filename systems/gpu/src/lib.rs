@@ -66,5 +66,6 @@ pub const SHADERS: &[(&str, &str)] = &[
     ("visual/prepare.wgsl", visual::tonemap::PREPARE_SHADER),
     ("visual/present.wgsl", visual::host::PRESENT_SHADER),
     ("visual/tonemap.wgsl", visual::tonemap::SHADER),
+    ("visual/wb_filter.wgsl", visual::wb_filter::SHADER),
     ("visual/whitebalance.wgsl", visual::whitebalance::SHADER),
 ];

@@ -5,7 +5,8 @@
 //!
 //! - white-balance estimates (grey world, shades of grey with integer and
 //!   real p, white patch) equal `eyelight_whitebalance::estimate`: used
-//!   counts exactly, RGB to 2e-5 relative (white patch: 1e-12); the
+//!   counts exactly, RGB to 2e-5 relative (white patch: 1e-12; the
+//!   filtered estimators: tests/whitebalance_filtered.rs); the
 //!   scotopic log-average equals the pipeline's to 2e-5 relative;
 //! - every GPU tone-mapping operator, alone and after the white-balance
 //!   matrix, with the colour options, equals `eyelight_tonemap::Pipeline`
@@ -159,18 +160,15 @@ fn white_balance_estimates_match_the_cpu() {
             for clip in [f32::INFINITY, 50.0] {
                 let view = ImageView::new(*w, *h, px).unwrap();
                 let cpu = estimate(&view, e, &EstimateOptions { clip }, &mut scratch).unwrap();
-                let gpu = pass
-                    .estimate(&ctx, &group, px.len() as u32, e, clip)
-                    .unwrap();
+                let size = (*w as u32, *h as u32);
+                let gpu = pass.estimate(&ctx, &group, size, e, clip).unwrap();
                 let tol = if matches!(e, Estimator::WhitePatch { .. }) {
                     1e-12
                 } else {
                     2e-5
                 };
                 compare_estimates(&format!("{name} {e:?} clip {clip}"), &cpu, &gpu, tol);
-                let again = pass
-                    .estimate(&ctx, &group, px.len() as u32, e, clip)
-                    .unwrap();
+                let again = pass.estimate(&ctx, &group, size, e, clip).unwrap();
                 assert_eq!(
                     gpu.rgb.map(f64::to_bits),
                     again.rgb.map(f64::to_bits),
@@ -179,14 +177,6 @@ fn white_balance_estimates_match_the_cpu() {
             }
         }
     }
-    // The filtered estimators are refused with an error, not substituted.
-    let buf = upload(&ctx, &frames[0].3);
-    let group = pass.bind(&ctx, &buf);
-    let e = Estimator::GreyEdge { p: 6.0, sigma: 1.0 };
-    let err = pass
-        .estimate(&ctx, &group, 100, &e, f32::INFINITY)
-        .unwrap_err();
-    assert!(err.to_string().contains("grey-edge"), "{err}");
 }
 
 /// PSNR (peak 1) and the largest absolute difference.
@@ -339,6 +329,7 @@ fn white_balance_then_tone_mapping_matches_the_cpu_and_reruns_are_identical() {
         Estimator::GreyWorld,
         Estimator::ShadesOfGrey { p: 6.0 },
         Estimator::WhitePatch { percentile: 99.5 },
+        Estimator::GreyEdge { p: 6.0, sigma: 1.0 },
     ] {
         let wb = WhiteBalanceSettings {
             estimator: est,
@@ -557,12 +548,15 @@ fn bad_settings_are_one_clear_error() {
     assert!(e.contains("unknown operator 'nope'"), "{e}");
     let e = bad(VisualSettings {
         white_balance: Some(WhiteBalanceSettings {
-            estimator: Estimator::GreyEdge { p: 6.0, sigma: 1.0 },
+            estimator: Estimator::GreyEdge {
+                p: 6.0,
+                sigma: 40.0,
+            },
             ..Default::default()
         }),
         ..Default::default()
     });
-    assert!(e.contains("grey-edge"), "{e}");
+    assert!(e.contains("sigma"), "{e}");
     let e = bad(VisualSettings {
         pipeline: PipelineOptions {
             scale: f64::NAN,

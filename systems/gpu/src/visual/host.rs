@@ -58,7 +58,8 @@ pub const PRESENT_SHADER: &str = include_str!("present.wgsl");
 /// White balance of the visual system.
 #[derive(Clone, Debug, PartialEq)]
 pub struct WhiteBalanceSettings {
-    /// One of the GPU estimators (grey world, shades of grey, white patch).
+    /// The estimator (any of `eyelight_whitebalance`'s; the filtered ones
+    /// make the filter stage's buffers in [`VisualSystem::new`]).
     pub estimator: Estimator,
     /// Channels `≥ clip` are excluded (saturated); default `f32::INFINITY`.
     pub clip: f32,
@@ -220,18 +221,25 @@ impl VisualSystem {
         if let Some(wb) = &settings.white_balance {
             if !crate::visual::whitebalance::supported(&wb.estimator) {
                 return Err(unsupported(format!(
-                    "white-balance estimator '{}' does not run on the GPU (GPU: grey-world, \
-                     shades-of-grey, white-patch)",
+                    "white-balance estimator '{}' does not run on the GPU",
                     wb.estimator.name()
                 )));
             }
+            wb.estimator
+                .validate()
+                .map_err(|e| unsupported(format!("white balance: {e}")))?;
             wb.target
                 .xyz()
                 .map_err(|e| unsupported(format!("white-balance target: {e}")))?;
         }
         let operator = GpuOperator::new(&settings.operator, &settings.params)?;
         let stats = LuminanceStatsPass::new(&gpu, pixels)?;
-        let wb = WhiteBalancePass::new(&gpu, pixels)?;
+        let mut wb = WhiteBalancePass::new(&gpu, pixels)?;
+        if let Some(s) = &settings.white_balance {
+            if crate::visual::whitebalance::filtered(&s.estimator) {
+                wb.enable_filters(&gpu)?;
+            }
+        }
         let tonemap = ToneMapPass::new(&gpu, pixels)?;
         let d = &gpu.device;
         let (input, display, size) = gpu.checked(|| {
@@ -497,9 +505,10 @@ impl VisualSystem {
         let (estimate, white, correction) = match &self.settings.white_balance {
             None => (None, None, Correction::identity(None)),
             Some(wb) => {
-                let e = self
-                    .wb
-                    .estimate(&self.gpu, &self.wb_group, n, &wb.estimator, wb.clip)?;
+                let size = (self.width, self.height);
+                let e =
+                    self.wb
+                        .estimate(&self.gpu, &self.wb_group, size, &wb.estimator, wb.clip)?;
                 let target_xyz = wb
                     .target
                     .xyz()
@@ -579,6 +588,23 @@ impl VisualSystem {
                 out
             }
         });
+        Ok(())
+    }
+
+    /// Step 3 of a frame with an adaptation state the host made itself
+    /// instead of [`VisualSystem::adapt`] (its own model, or a model
+    /// stepped on statistics of its own): the operator sees `adaptation`
+    /// (cd/m²), and the state reports `readout`.
+    pub fn adapt_with(
+        &mut self,
+        adaptation: AdaptationLuminance,
+        readout: Option<Readout>,
+    ) -> Result<(), GpuError> {
+        let m = self
+            .measured
+            .as_mut()
+            .ok_or_else(|| unsupported("adapt before measure in a frame".into()))?;
+        m.adaptation = Some((adaptation, readout));
         Ok(())
     }
 

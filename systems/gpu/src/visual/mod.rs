@@ -4,21 +4,27 @@
 //! (`eyelight-tonemap`, `eyelight-whitebalance`, `eyelight-adapt`), which
 //! stay the specification.
 //!
-//! - [`whitebalance`]: grey world, shades of grey and white patch as
-//!   deterministic reductions ([`WhiteBalancePass`]).
+//! - [`whitebalance`]: every illuminant estimator of
+//!   `eyelight-whitebalance` as deterministic reductions
+//!   ([`WhiteBalancePass`]); [`wb_filter`]: the Gaussian and derivative
+//!   filters of the filtered ones.
 //! - [`tonemap`]: the global operators and the colour options
 //!   ([`ToneMapPass`]).
+//! - [`balance`]: white balance of a still image ([`StillBalance`]).
 //! - [`host`]: the per-frame API a host engine calls ([`VisualSystem`]),
 //!   and [`map_image`] for a still image.
 //! - `ecs` (cargo feature `ecs`): bevy_ecs resources and systems a host
 //!   adds to its own schedule.
 
+pub mod balance;
 #[cfg(feature = "ecs")]
 pub mod ecs;
 pub mod host;
 pub mod tonemap;
+pub mod wb_filter;
 pub mod whitebalance;
 
+pub use balance::StillBalance;
 /// The adaptation models a host picks from (`eyelight-adapt`).
 pub use eyelight_adapt::ModelKind;
 /// The white-balance estimators and targets a host picks from.

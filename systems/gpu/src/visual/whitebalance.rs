@@ -1,13 +1,19 @@
-//! Image-space illuminant estimates on the GPU: grey world, shades of grey
-//! and white patch, the mirror of `eyelight_whitebalance::estimate` (the
-//! CPU specification) for its unfiltered estimators (`n = 0`, `σ = 0`).
+//! Image-space illuminant estimates on the GPU: every estimator of
+//! `eyelight_whitebalance::estimate` (the CPU specification), grey world,
+//! shades of grey, white patch and the filtered ones (general grey world,
+//! grey edge, second-order grey edge).
 //!
-//! Minkowski framework (van de Weijer, Gevers & Gijsenij 2007, eq. 8 with
-//! `n = 0`, `σ = 0`): `e_c ∝ (mean_i f_c(i)^p)^(1/p)` over the usable
-//! pixels (every channel finite, `≥ 0` and `< clip`). `p = 1` is grey world
-//! (Buchsbaum 1980), `p = 6` shades of grey (Finlayson & Trezzi 2004), and
-//! white patch takes a per-channel percentile (default 99.5; Land & McCann
-//! 1971, Funt & Shi 2010) instead of `p = ∞`.
+//! Minkowski framework (van de Weijer, Gevers & Gijsenij 2007, "Edge-based
+//! color constancy", IEEE TIP 16(9), eq. 8): `e_c ∝ (mean_i |∂ⁿ f_c^σ(i)|^p)^(1/p)`
+//! over the usable pixels. Unfiltered (`n = 0`, `σ = 0`): usable = every
+//! channel finite, `≥ 0` and `< clip`; `p = 1` is grey world (Buchsbaum
+//! 1980), `p = 6` shades of grey (Finlayson & Trezzi 2004), and white patch
+//! takes a per-channel percentile (default 99.5; Land & McCann 1971, Funt &
+//! Shi 2010) instead of `p = ∞`. Filtered (`σ > 0` or `n > 0`): the frame
+//! goes through the CPU's filter stage first ([`super::wb_filter`]: exclusions,
+//! their dilation by the filter's reach, Gaussian FIR of σ pixels,
+//! central-difference gradient (`n = 1`) or Hessian norm (`n = 2`)), then
+//! the same power mean reads the filtered values.
 //!
 //! What runs where, and the tolerance it implies:
 //!
@@ -25,16 +31,28 @@
 //!   does; a fine histogram of 1024 bins inside that octave (exact), read
 //!   back (12 KB); the CPU interpolates in f64 by the specification's rule.
 //!   Counts are exact, so the estimate has the CPU's bits.
+//! - Filters: the kernel and its border renormalisation are the CPU's
+//!   (computed on the CPU, uploaded); each filtered value is the CPU's
+//!   expression in the CPU's order, but a device may fuse a multiply and an
+//!   add (one rounding fewer), so values differ by an ulp or so, and a
+//!   pixel whose derivative squares to just about `f32::MAX` may overflow
+//!   on one side only (used counts then differ by a few pixels of 10⁵ on
+//!   the ×1e20 frames). Tests: chromaticity within 0.01° of the CPU's
+//!   (angular error of the RGB estimates), used counts within 0.01 %.
 //!
-//! Reruns give the same bits (fixed-order trees, integer atomics). Nothing
-//! is allocated on the device after [`WhiteBalancePass::new`]; the
-//! read-backs go through staging buffers the pass keeps.
+//! Reruns give the same bits (fixed-order trees, integer atomics). The
+//! filter stage's buffers (two frames of f32 RGB, two u32 masks) are made
+//! once, by [`WhiteBalancePass::enable_filters`] (or at the first filtered
+//! estimate); nothing else is allocated on the device after
+//! [`WhiteBalancePass::new`]; the read-backs go through staging buffers the
+//! pass keeps.
 
 use crate::context::{GpuContext, GpuError};
 use crate::stats::{CHUNK, MAX_PIXELS};
 use bytemuck::{Pod, Zeroable};
 use eyelight_whitebalance::{Estimate, Estimator};
 
+use super::wb_filter::WbFilter;
 use super::{word, Slot};
 
 /// The shader source, validated by the crate's naga test.
@@ -69,12 +87,35 @@ struct Partial {
     sum: [f32; 4],
 }
 
-/// The estimators this pass runs (the unfiltered ones).
+/// The estimators this pass runs: all of `eyelight_whitebalance`'s.
 pub fn supported(e: &Estimator) -> bool {
     matches!(
         e,
-        Estimator::GreyWorld | Estimator::ShadesOfGrey { .. } | Estimator::WhitePatch { .. }
+        Estimator::GreyWorld
+            | Estimator::ShadesOfGrey { .. }
+            | Estimator::WhitePatch { .. }
+            | Estimator::GeneralGreyWorld { .. }
+            | Estimator::GreyEdge { .. }
+            | Estimator::GreyEdge2 { .. }
     )
+}
+
+/// Whether `e` reads the filter stage (`σ > 0` or `n > 0`).
+pub fn filtered(e: &Estimator) -> bool {
+    matches!(
+        e,
+        Estimator::GeneralGreyWorld { .. }
+            | Estimator::GreyEdge { .. }
+            | Estimator::GreyEdge2 { .. }
+    )
+}
+
+/// An input buffer this pass was bound over, with the filter stage's bind
+/// group over it once the filters are on.
+struct Input {
+    buffer: wgpu::Buffer,
+    group: wgpu::BindGroup,
+    filter: Option<wgpu::BindGroup>,
 }
 
 /// The white-balance estimate pass for frames of up to `capacity` pixels,
@@ -94,6 +135,9 @@ pub struct WhiteBalancePass {
     fine_pass: wgpu::ComputePipeline,
     /// Host-side scratch for the chunk results (sized once).
     parts: Vec<Partial>,
+    /// The filter stage and this pass's bind group over its output.
+    filter: Option<(WbFilter, wgpu::BindGroup)>,
+    inputs: Vec<Input>,
 }
 
 impl WhiteBalancePass {
@@ -176,13 +220,13 @@ impl WhiteBalancePass {
                 fine_pass: pipeline("fine_histogram"),
                 layout,
                 parts: vec![Partial::zeroed(); chunks as usize],
+                filter: None,
+                inputs: Vec::new(),
             }
         })
     }
 
-    /// A bind group of this pass over `input` (the host keeps it; made once
-    /// per input buffer, not per frame).
-    pub fn bind(&self, ctx: &GpuContext, input: &wgpu::Buffer) -> wgpu::BindGroup {
+    fn group_over(&self, ctx: &GpuContext, input: &wgpu::Buffer) -> wgpu::BindGroup {
         let entries = [
             input,
             &self.params,
@@ -191,6 +235,37 @@ impl WhiteBalancePass {
             &self.fine,
         ];
         super::bind_buffers(&ctx.device, &self.layout, "wb", &entries)
+    }
+
+    /// A bind group of this pass over `input` (the host keeps it; made once
+    /// per input buffer, not per frame: binding the same buffer again
+    /// replaces its group).
+    pub fn bind(&mut self, ctx: &GpuContext, input: &wgpu::Buffer) -> wgpu::BindGroup {
+        let group = self.group_over(ctx, input);
+        let filter = self.filter.as_ref().map(|(f, _)| f.bind(ctx, input));
+        self.inputs.retain(|i| &i.buffer != input);
+        self.inputs.push(Input {
+            buffer: input.clone(),
+            group: group.clone(),
+            filter,
+        });
+        group
+    }
+
+    /// Makes the filter stage of the filtered estimators (device buffers of
+    /// about 33 bytes per pixel of capacity: two RGB f32 frames, two u32
+    /// masks), once; the first filtered estimate does it otherwise.
+    pub fn enable_filters(&mut self, ctx: &GpuContext) -> Result<(), GpuError> {
+        if self.filter.is_some() {
+            return Ok(());
+        }
+        let f = WbFilter::new(ctx, self.capacity)?;
+        let out_group = self.group_over(ctx, f.output());
+        for i in &mut self.inputs {
+            i.filter = Some(f.bind(ctx, &i.buffer));
+        }
+        self.filter = Some((f, out_group));
+        Ok(())
     }
 
     fn write_params(&self, ctx: &GpuContext, pixels: u32, power: f64, clip: f32, octave: [u32; 3]) {
@@ -223,9 +298,22 @@ impl WhiteBalancePass {
         groups: u32,
         copy: Option<(&wgpu::Buffer, u64)>,
     ) -> Result<Vec<u8>, GpuError> {
-        let mut enc = ctx
+        let enc = ctx
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
+        self.dispatch_after(ctx, enc, group, pipeline, groups, copy)
+    }
+
+    /// [`Self::dispatch`] appended to the commands already in `enc`.
+    fn dispatch_after(
+        &self,
+        ctx: &GpuContext,
+        mut enc: wgpu::CommandEncoder,
+        group: &wgpu::BindGroup,
+        pipeline: &wgpu::ComputePipeline,
+        groups: u32,
+        copy: Option<(&wgpu::Buffer, u64)>,
+    ) -> Result<Vec<u8>, GpuError> {
         if copy.is_some_and(|(b, _)| std::ptr::eq(b, &self.coarse)) {
             enc.clear_buffer(&self.coarse, 0, None);
         }
@@ -247,18 +335,20 @@ impl WhiteBalancePass {
         ctx.read_mapped(&self.readback, size)
     }
 
-    /// The estimate of the first `pixels` pixels of the buffer `group` was
-    /// bound over ([`WhiteBalancePass::bind`]) by `estimator` (one of the
-    /// [`supported`] ones), excluding channels `≥ clip` (`f32::INFINITY`:
-    /// none). Waits for the device.
+    /// The estimate of the `width × height` frame (row-major, the first
+    /// `width·height` pixels) of the buffer `group` was bound over
+    /// ([`WhiteBalancePass::bind`]) by `estimator` (any of the [`supported`]
+    /// ones), excluding channels `≥ clip` (`f32::INFINITY`: none). Waits for
+    /// the device.
     pub fn estimate(
         &mut self,
         ctx: &GpuContext,
         group: &wgpu::BindGroup,
-        pixels: u32,
+        (width, height): (u32, u32),
         estimator: &Estimator,
         clip: f32,
     ) -> Result<Estimate, GpuError> {
+        let pixels = width.checked_mul(height).unwrap_or(0);
         if pixels == 0 || pixels > self.capacity {
             return Err(GpuError::Unsupported(format!(
                 "a frame of {pixels} pixels in a white-balance pass built for 1..={}",
@@ -280,11 +370,14 @@ impl WhiteBalancePass {
             Estimator::WhitePatch { percentile } => {
                 self.percentile(ctx, group, pixels, percentile, clip)?
             }
-            other => {
-                return Err(GpuError::Unsupported(format!(
-                    "the GPU white balance runs grey-world, shades-of-grey and white-patch, not {}",
-                    other.name()
-                )))
+            Estimator::GeneralGreyWorld { p, sigma } => {
+                self.filtered(ctx, group, (width, height), (0, sigma), p, clip)?
+            }
+            Estimator::GreyEdge { p, sigma } => {
+                self.filtered(ctx, group, (width, height), (1, sigma), p, clip)?
+            }
+            Estimator::GreyEdge2 { p, sigma } => {
+                self.filtered(ctx, group, (width, height), (2, sigma), p, clip)?
             }
         };
         Ok(Estimate::from_rgb(rgb, used, total))
@@ -367,6 +460,52 @@ impl WhiteBalancePass {
             chunks,
             Some((&self.partials, chunks as u64 * PARTIAL_BYTES)),
         )?;
+        Ok(self.combine(&bytes, chunks, p))
+    }
+
+    /// The filtered estimators: the filter stage of the input `group` was
+    /// bound over, then the power mean of its output (usable = finite: the
+    /// filter writes NaN at the excluded pixels; no clip, as the CPU's
+    /// `Usable::Mask`), in one submission.
+    fn filtered(
+        &mut self,
+        ctx: &GpuContext,
+        group: &wgpu::BindGroup,
+        size: (u32, u32),
+        (n, sigma): (u8, f64),
+        p: f64,
+        clip: f32,
+    ) -> Result<([f64; 3], u64), GpuError> {
+        self.enable_filters(ctx)?;
+        let Some(k) = self.inputs.iter().position(|i| &i.group == group) else {
+            return Err(GpuError::Unsupported(
+                "white balance: a bind group this pass did not make".into(),
+            ));
+        };
+        let pixels = size.0 * size.1;
+        self.write_params(ctx, pixels, p, f32::INFINITY, [0; 3]);
+        let mut enc = ctx
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
+        let (filter, out_group) = self.filter.as_mut().expect("enabled above");
+        let input = self.inputs[k].filter.as_ref().expect("bound when enabled");
+        filter.encode(ctx, &mut enc, input, size, (n, sigma), clip)?;
+        let out_group = out_group.clone();
+        let chunks = pixels.div_ceil(CHUNK);
+        let bytes = self.dispatch_after(
+            ctx,
+            enc,
+            &out_group,
+            &self.power,
+            chunks,
+            Some((&self.partials, chunks as u64 * PARTIAL_BYTES)),
+        )?;
+        Ok(self.combine(&bytes, chunks, p))
+    }
+
+    /// The chunk results in `bytes` combined in chunk order in f64, as the
+    /// CPU's `power_mean` combines its chunks.
+    fn combine(&mut self, bytes: &[u8], chunks: u32, p: f64) -> ([f64; 3], u64) {
         let parts = &mut self.parts[..chunks as usize];
         for (dst, src) in parts
             .iter_mut()
@@ -377,7 +516,7 @@ impl WhiteBalancePass {
         let n: u64 = parts.iter().map(|q| q.n as u64).sum();
         let mut out = [0.0; 3];
         if n == 0 {
-            return Ok((out, 0));
+            return (out, 0);
         }
         let pow = |x: f64| {
             if p == 1.0 {
@@ -415,7 +554,7 @@ impl WhiteBalancePass {
                     libm::pow(mean, 1.0 / p)
                 };
         }
-        Ok((out, n))
+        (out, n)
     }
 
     /// `reduce::percentile` of the CPU over device histograms.
