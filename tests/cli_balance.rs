@@ -7,7 +7,9 @@
 //! be read (an option of another estimator, any estimator option with an
 //! explicit illuminant, `--surround` without `--degree auto`, `--half` for a
 //! PNG) is refused with exit status 2 and nothing written; `--help` ends
-//! with the same estimator × option × default table as README.md.
+//! with the same estimator × option × default table as README.md. `--gpu`
+//! gives the CPU's output to within 1e-5 of each pixel's largest channel
+//! for every estimator and option, and the same printed estimate.
 
 mod common;
 
@@ -364,4 +366,104 @@ fn long_help_ends_with_the_readme_estimator_table() {
     let readme =
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
     assert_eq!(table_after(&readme, "<!-- balance-options -->"), from_help);
+}
+
+/// The largest difference of `a` and `b`, per pixel relative to the
+/// pixel's largest channel.
+fn worst_relative(a: &[[f32; 3]], b: &[[f32; 3]]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .map(|(p, q)| {
+            let m = p.iter().fold(0.0f32, |m, v| m.max(v.abs())).max(1e-30) as f64;
+            (0..3)
+                .map(|c| (p[c] as f64 - q[c] as f64).abs() / m)
+                .fold(0.0, f64::max)
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn gpu_gives_the_cpu_output_for_every_estimator_and_option() {
+    // `--gpu` against the CPU command (the specification), on a
+    // photograph (point-sampled by 3 to keep the test fast) and the
+    // synthetic scene: every estimator, the degree of adaptation from the
+    // image's log-average, an explicit illuminant (only the matrix runs on
+    // the device), and a saturation clip.
+    let desk = read_image(&common::shared("Desk.exr"), &ReadOptions::default()).unwrap();
+    let (w, h) = (desk.width / 3, desk.height / 3);
+    let px = (0..w * h)
+        .map(|i| desk.pixels[((i / w) * 3 * desk.width + (i % w) * 3) as usize])
+        .collect();
+    let photo = common::tmp("cli-balance", "desk-small.exr");
+    write_image(
+        &photo,
+        &HdrImage::from_pixels(w, h, px),
+        WriteOptions::default(),
+    )
+    .unwrap();
+    let scene = synthetic_scene();
+    let mut cases: Vec<Vec<&str>> = eyelight_whitebalance::ESTIMATORS
+        .iter()
+        .map(|e| vec!["--estimator", e])
+        .collect();
+    cases.push(vec!["--estimator", "grey-edge", "--degree", "auto"]);
+    cases.push(vec![
+        "--estimator",
+        "grey-edge-2",
+        "--sigma",
+        "2.5",
+        "--p",
+        "3",
+    ]);
+    cases.push(vec!["--estimator", "general-grey-world", "--clip", "2"]);
+    cases.push(vec!["--illuminant", "0.4,0.4", "--cat", "bradford"]);
+    let mut k = 0;
+    for input in [&photo, &scene] {
+        for case in &cases {
+            let cpu = balanced(input, &format!("gpu-cpu-{k}.exr"), case);
+            let mut g = case.clone();
+            g.push("--gpu");
+            let gpu = balanced(input, &format!("gpu-gpu-{k}.exr"), &g);
+            let worst = worst_relative(&cpu, &gpu);
+            eprintln!("{case:?}: worst relative difference {worst:.2e}");
+            assert!(worst <= 1e-5, "{case:?}: {worst:e}");
+            k += 1;
+        }
+    }
+    // The printed estimate agrees to its printed digits (or one in the last).
+    let print = |extra: &[&str]| {
+        let out = common::tmp("cli-balance", "gpu-print.exr");
+        let mut args = vec![
+            "balance",
+            photo.to_str().unwrap(),
+            out.to_str().unwrap(),
+            "--estimator",
+            "grey-edge",
+            "--print",
+        ];
+        args.extend(extra);
+        let o = common::eyelight(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let text = String::from_utf8_lossy(&o.stdout).into_owned();
+        let xy: Vec<f64> = text
+            .lines()
+            .find(|l| l.starts_with("white xy:"))
+            .unwrap()
+            .split_whitespace()
+            .skip(2)
+            .map(|v| v.parse().unwrap())
+            .collect();
+        let used = text
+            .lines()
+            .find(|l| l.starts_with("pixels used:"))
+            .unwrap()
+            .to_string();
+        (xy, used)
+    };
+    let (cpu, gpu) = (print(&[]), print(&["--gpu"]));
+    assert_eq!(cpu.1, gpu.1);
+    for c in 0..2 {
+        assert!((cpu.0[c] - gpu.0[c]).abs() <= 1.5e-6, "{cpu:?} vs {gpu:?}");
+    }
 }

@@ -4,7 +4,10 @@
 //! byte for byte, and bad frames or arguments are one clear error line. The
 //! operator options are `eyelight tonemap`'s: one that the operator reads
 //! changes the frames, one it does not read is refused (exit status 2,
-//! nothing written, not even the output folder).
+//! nothing written, not even the output folder). `--gpu` gives the CPU's
+//! frames to within 1e-4 of the display value and its state.csv to its
+//! printed digits (1e-5 relative), and refuses what the GPU passes lack
+//! (the engine model, an operator they do not have) in one line.
 
 mod common;
 
@@ -251,4 +254,177 @@ fn input_options_share_the_names_of_tonemap() {
     let e = run_sequence(&frame, &b, &["--op", "reinhard", "--seq-scale", "2"]);
     assert_eq!(e.status.code(), Some(2));
     assert!(!b.exists());
+}
+
+/// A `w × h` synthetic frame of coloured patches with edges under the light
+/// `light` (RGB, cd/m² scale), written once as `name`.
+fn lit_frame(name: &str, light: [f32; 3]) -> String {
+    use eyelight_hdr::{write_image, HdrImage, WriteOptions};
+    let (w, h) = (48u32, 32u32);
+    let patches = [
+        [0.8f32, 0.2, 0.1],
+        [0.2, 0.7, 0.2],
+        [0.1, 0.2, 0.9],
+        [0.9, 0.9, 0.2],
+        [0.5, 0.5, 0.5],
+        [3.0, 2.5, 2.0],
+        [0.02, 0.03, 0.02],
+    ];
+    let px = (0..w * h)
+        .map(|i| {
+            let (x, y) = (i % w, i / w);
+            let p = patches[((x / 6) + 3 * (y / 6)) as usize % patches.len()];
+            let shade = 1.0 + 0.1 * ((x * 7 + y * 3) % 5) as f32;
+            [0, 1, 2].map(|k| p[k] * light[k] * shade)
+        })
+        .collect();
+    let path = common::tmp("cli-sequence", name);
+    write_image(
+        &path,
+        &HdrImage::from_pixels(w, h, px),
+        WriteOptions::default(),
+    )
+    .unwrap();
+    path.display().to_string()
+}
+
+/// The numbers of every row of `state.csv` but the file column.
+fn state_numbers(dir: &std::path::Path) -> Vec<Vec<f64>> {
+    let csv = std::fs::read_to_string(dir.join("state.csv")).unwrap();
+    csv.lines()
+        .skip(1)
+        .map(|l| l.split(',').filter_map(|f| f.parse().ok()).collect())
+        .collect()
+}
+
+#[test]
+fn gpu_gives_the_cpu_frames_and_state_and_refuses_what_it_lacks() {
+    // `--gpu` against the CPU command (the specification): a warm dim
+    // frame, then a cool bright one, with a cut; temporal white balance by
+    // a filtered and an unfiltered estimator; operators that read the
+    // scotopic log-average and the per-frame tables.
+    let warm = lit_frame("warm.exr", [12.0, 9.0, 4.0]);
+    let cool = lit_frame("cool.exr", [300.0, 400.0, 600.0]);
+    let cases: [&[&str]; 3] = [
+        &[
+            "--op",
+            "reinhard",
+            "--model",
+            "exponential",
+            "--balance",
+            "grey-edge",
+        ],
+        &[
+            "--op",
+            "mesopic",
+            "--model",
+            "pattanaik",
+            "--balance",
+            "white-patch",
+        ],
+        &["--op", "agx", "--model", "krawczyk", "--cut-at", "4"],
+    ];
+    for (k, case) in cases.iter().enumerate() {
+        let [cpu, gpu] =
+            ["cpu", "gpu"].map(|n| common::tmp("cli-sequence", &format!("gpu-{n}-{k}")));
+        for (dir, gpu_flag) in [(&cpu, false), (&gpu, true)] {
+            let mut args = vec![
+                "sequence",
+                &warm,
+                "--hz",
+                "10",
+                "--exr",
+                "--out",
+                dir.to_str().unwrap(),
+            ];
+            let held = format!("{cool}@5");
+            args.insert(2, &held);
+            args.extend(*case);
+            if gpu_flag {
+                args.push("--gpu");
+            }
+            let o = common::eyelight(&args);
+            assert!(
+                o.status.success(),
+                "{args:?}: {}",
+                String::from_utf8_lossy(&o.stderr)
+            );
+        }
+        let (a, b) = (state_numbers(&cpu), state_numbers(&gpu));
+        assert_eq!(a.len(), 6);
+        for (ra, rb) in a.iter().zip(&b) {
+            assert_eq!(ra.len(), rb.len(), "{case:?}: {ra:?} vs {rb:?}");
+            for (x, y) in ra.iter().zip(rb) {
+                // CSV values are printed to 6 decimals or 7 significant digits.
+                let tol = 1e-5 * x.abs().max(y.abs()) + 2e-6;
+                assert!((x - y).abs() <= tol, "{case:?}: {ra:?} vs {rb:?}");
+            }
+        }
+        for f in 0..6 {
+            let name = format!("frame_{f:05}.exr");
+            let read = |d: &std::path::Path| {
+                eyelight_hdr::read_image(&d.join(&name), &eyelight_hdr::ReadOptions::default())
+                    .unwrap()
+                    .pixels
+            };
+            let worst = read(&cpu)
+                .iter()
+                .zip(&read(&gpu))
+                .flat_map(|(p, q)| (0..3).map(move |c| (p[c] - q[c]).abs()))
+                .fold(0.0f32, f32::max);
+            eprintln!("{case:?} {name}: max abs display difference {worst:.2e}");
+            assert!(
+                worst <= 1e-4,
+                "{case:?} {name}: max abs display difference {worst}"
+            );
+        }
+    }
+    // What the GPU lacks: one line, exit status 2, nothing written.
+    let dir = common::tmp("cli-sequence", "gpu-refused");
+    let refuse = |extra: &[&str]| {
+        let mut args = vec!["sequence", &warm, "--out", dir.to_str().unwrap(), "--gpu"];
+        args.extend(extra);
+        let e = common::eyelight(&args);
+        let msg = String::from_utf8_lossy(&e.stderr).into_owned();
+        assert_eq!(e.status.code(), Some(2), "{msg}");
+        assert_eq!(msg.lines().count(), 1, "{msg}");
+        assert!(!dir.exists());
+        msg
+    };
+    let msg = refuse(&["--op", "reinhard", "--model", "engine"]);
+    assert!(
+        msg.starts_with("error: --gpu does not apply to --model engine"),
+        "{msg}"
+    );
+    // An operator the GPU passes do not have (while there is one).
+    let gpu_ops = eyelight_gpu::visual::GPU_OPERATORS;
+    if let Some(op) = eyelight_tonemap::OPERATORS
+        .iter()
+        .find(|o| !gpu_ops.contains(o))
+    {
+        let msg = refuse(&["--op", op, "--model", "exponential"]);
+        assert!(
+            msg.starts_with(&format!("error: --gpu does not apply to --op {op}")),
+            "{msg}"
+        );
+    }
+    // Frames of two sizes: one error line naming the frame.
+    let e = common::eyelight(&[
+        "sequence",
+        &warm,
+        &small_frame(),
+        "--op",
+        "reinhard",
+        "--model",
+        "exponential",
+        "--out",
+        dir.to_str().unwrap(),
+        "--gpu",
+    ]);
+    let msg = String::from_utf8_lossy(&e.stderr);
+    assert!(!e.status.success() && msg.lines().count() == 1, "{msg}");
+    assert!(
+        msg.contains("ramp.exr") && msg.contains("one size"),
+        "{msg}"
+    );
 }

@@ -1,6 +1,6 @@
 //! Per-pass times of the visual system on a 1920×1080 frame: each GPU pass
-//! (white-balance estimate, balance + scale, luminance statistics, tone
-//! mapping) and the whole per-frame call, beside the CPU crates doing the
+//! (white-balance estimate by every estimator, balance + scale, luminance
+//! statistics, tone mapping) and the whole per-frame call, beside the CPU crates doing the
 //! same work (`eyelight_whitebalance::estimate`, `eyelight_tonemap::Pipeline`)
 //! in the same run. GPU times include the submit and the wait (lavapipe has
 //! no timestamp queries); the passes' inputs stay on the device.
@@ -38,14 +38,11 @@ fn bench(c: &mut Criterion) {
         .warm_up_time(std::time::Duration::from_secs(1))
         .measurement_time(std::time::Duration::from_secs(3));
 
-    // White balance.
+    // White balance: every estimator at its defaults (the filtered ones:
+    // general grey world σ = 2, grey edge and grey edge 2 σ = 1, p = 6).
     let view = ImageView::new(W, H, &px).unwrap();
     let mut scratch = Scratch::default();
-    for e in [
-        Estimator::GreyWorld,
-        Estimator::ShadesOfGrey { p: 6.0 },
-        Estimator::WhitePatch { percentile: 99.5 },
-    ] {
+    for e in Estimator::all_defaults() {
         g.bench_function(format!("cpu wb {}", e.name()), |b| {
             b.iter(|| estimate(&view, &e, &EstimateOptions::default(), &mut scratch).unwrap())
         });
@@ -59,11 +56,7 @@ fn bench(c: &mut Criterion) {
     });
     ctx.queue.write_buffer(&input, 0, bytemuck::cast_slice(&px));
     let group = wb.bind(&ctx, &input);
-    for e in [
-        Estimator::GreyWorld,
-        Estimator::ShadesOfGrey { p: 6.0 },
-        Estimator::WhitePatch { percentile: 99.5 },
-    ] {
+    for e in Estimator::all_defaults() {
         g.bench_function(format!("gpu wb {}", e.name()), |b| {
             b.iter(|| {
                 wb.estimate(&ctx, &group, (W as u32, H as u32), &e, f32::INFINITY)
@@ -142,6 +135,26 @@ fn bench(c: &mut Criterion) {
     v.upload(&px).unwrap();
     g.bench_function(
         "gpu whole frame (wb + stats + adaptation + reinhard)",
+        |b| {
+            b.iter(|| {
+                v.frame(1.0 / 60.0, None).unwrap();
+                ctx.wait().unwrap();
+            })
+        },
+    );
+    // The same with the filtered grey-edge estimate (σ = 1, p = 6).
+    let settings = VisualSettings {
+        white_balance: Some(eyelight_gpu::WhiteBalanceSettings {
+            estimator: Estimator::GreyEdge { p: 6.0, sigma: 1.0 },
+            ..Default::default()
+        }),
+        adaptation: Some(eyelight_gpu::visual::ModelKind::Pattanaik),
+        ..Default::default()
+    };
+    let mut v = VisualSystem::new(&ctx.device, &ctx.queue, W as u32, H as u32, settings).unwrap();
+    v.upload(&px).unwrap();
+    g.bench_function(
+        "gpu whole frame (grey-edge wb + stats + adaptation + reinhard)",
         |b| {
             b.iter(|| {
                 v.frame(1.0 / 60.0, None).unwrap();
