@@ -6,8 +6,9 @@
 //! changes the frames, one it does not read is refused (exit status 2,
 //! nothing written, not even the output folder). `--gpu` gives the CPU's
 //! frames to within 1e-4 of the display value and its state.csv to its
-//! printed digits (1e-5 relative), and refuses what the GPU passes lack
-//! (the engine model, an operator they do not have) in one line.
+//! printed digits (1e-5 relative), every model (engine's histogram
+//! metering included), and refuses an operator the GPU passes lack in one
+//! line.
 
 mod common;
 
@@ -302,10 +303,11 @@ fn gpu_gives_the_cpu_frames_and_state_and_refuses_what_it_lacks() {
     // `--gpu` against the CPU command (the specification): a warm dim
     // frame, then a cool bright one, with a cut; temporal white balance by
     // a filtered and an unfiltered estimator; operators that read the
-    // scotopic log-average and the per-frame tables.
+    // scotopic log-average and the per-frame tables; the engine model's
+    // histogram metering of the GPU histogram.
     let warm = lit_frame("warm.exr", [12.0, 9.0, 4.0]);
     let cool = lit_frame("cool.exr", [300.0, 400.0, 600.0]);
-    let cases: [&[&str]; 3] = [
+    let cases: [&[&str]; 4] = [
         &[
             "--op",
             "reinhard",
@@ -323,6 +325,14 @@ fn gpu_gives_the_cpu_frames_and_state_and_refuses_what_it_lacks() {
             "white-patch",
         ],
         &["--op", "agx", "--model", "krawczyk", "--cut-at", "4"],
+        &[
+            "--op",
+            "hable",
+            "--model",
+            "engine",
+            "--balance",
+            "grey-world",
+        ],
     ];
     for (k, case) in cases.iter().enumerate() {
         let [cpu, gpu] =
@@ -391,11 +401,6 @@ fn gpu_gives_the_cpu_frames_and_state_and_refuses_what_it_lacks() {
         assert!(!dir.exists());
         msg
     };
-    let msg = refuse(&["--op", "reinhard", "--model", "engine"]);
-    assert!(
-        msg.starts_with("error: --gpu does not apply to --model engine"),
-        "{msg}"
-    );
     // An operator the GPU passes do not have (while there is one).
     let gpu_ops = eyelight_gpu::visual::GPU_OPERATORS;
     if let Some(op) = eyelight_tonemap::OPERATORS

@@ -101,7 +101,7 @@ pub struct SequenceArgs {
     /// estimate and matrix, tone mapping; the adaptation models stay on the
     /// CPU (per-frame scalars). The same frames to within 1e-4 of the
     /// display value: the GPU operators (`eyelight tonemap --help`), every
-    /// model but engine (its histogram metering), RGB frames of one size.
+    /// model, RGB frames of one size.
     #[arg(long)]
     pub gpu: bool,
     #[command(flatten)]
@@ -137,20 +137,12 @@ pub fn run(args: &SequenceArgs) -> anyhow::Result<ExitCode> {
         Err(e) => return Ok(super::tonemap::refuse(e)),
     };
     let kind: ModelKind = args.model.parse()?;
-    if args.gpu {
-        if !eyelight_gpu::visual::GPU_OPERATORS.contains(&args.op.as_str()) {
-            return Ok(super::tonemap::refuse(format!(
-                "--gpu does not apply to --op {}: the GPU passes have {}",
-                args.op,
-                eyelight_gpu::visual::GPU_OPERATORS.join(", ")
-            )));
-        }
-        if kind == ModelKind::Engine {
-            return Ok(super::tonemap::refuse(
-                "--gpu does not apply to --model engine: its histogram metering reads the whole \
-                 luminance histogram, which the GPU passes keep on the device",
-            ));
-        }
+    if args.gpu && !eyelight_gpu::visual::GPU_OPERATORS.contains(&args.op.as_str()) {
+        return Ok(super::tonemap::refuse(format!(
+            "--gpu does not apply to --op {}: the GPU passes have {}",
+            args.op,
+            eyelight_gpu::visual::GPU_OPERATORS.join(", ")
+        )));
     }
     let step = step_ns(args.hz).with_context(|| {
         format!(
@@ -432,23 +424,23 @@ impl GpuSequence {
         })
     }
 
-    /// The stimulus of the scene frame from the GPU statistics: photopic
-    /// and scotopic log-averages (δ of `StatsOptions::default()`). The
-    /// metered value is the photopic log-average: only the engine model
-    /// reads it, and `--gpu` refuses that model. Also uploads the scene as
-    /// the visual system's next input.
+    /// The stimulus of the scene frame from the GPU statistics (δ of
+    /// `StatsOptions::default()`), the scotopic log-average and the log
+    /// histogram read back for the metering, made as on the CPU. Also
+    /// uploads the scene as the visual system's next input.
     fn stimulus(&mut self, scene: &[[f32; 3]]) -> anyhow::Result<Stimulus> {
         let delta = StatsOptions::default().delta;
         let s = self.stats.run(&self.ctx, scene, delta)?;
+        let stats = s.with_histogram(self.stats.read_histogram(&self.ctx)?);
         let scot =
             self.wb
                 .scotopic_log_average(&self.ctx, &self.scotopic_group, self.pixels, delta)?;
         self.visual.upload(scene)?;
-        Ok(Stimulus {
-            photopic: s.log_average,
-            scotopic: scot,
-            metered: s.log_average,
-        })
+        Ok(Stimulus::from_luminance_stats(
+            &stats,
+            Some(scot),
+            PercentileFilter::default(),
+        ))
     }
 
     /// One frame of the visual system with the CPU model's adaptation:

@@ -2,7 +2,9 @@
 //! (`eyelight_hdr::luminance_stats`) on real photographs and on hard inputs
 //! (black, NaN/Inf, negative, denormal, ×1e20 outliers, a partial last
 //! chunk): counts exactly, min/max to an ulp of Y, the log-average to 1e-5
-//! relative, the percentiles to 1e-5 relative (or exactly 0). Reruns give
+//! relative, the percentiles to 1e-5 relative (or exactly 0), the log
+//! histogram read back to 1e-4 of the pixels and its engine metering
+//! (`eyelight_adapt::meter`) to 1e-5 relative. Reruns give
 //! identical bits. Runs on whatever adapter the environment selects (lavapipe
 //! in CI); no adapter is a failure, not a skip.
 
@@ -93,6 +95,30 @@ fn photographs_match_the_cpu_specification() {
         let cpu = luminance_stats(&px, StatsOptions::default());
         let gpu = pass.run(&ctx, &px, 1e-6).unwrap();
         compare(name, &cpu, &gpu);
+        // The log histogram read back: the CPU's counts, up to pixels whose
+        // Y lies within an ulp of a bin edge; the engine metering of it.
+        let hist = pass.read_histogram(&ctx).unwrap();
+        assert_eq!(hist.len(), cpu.histogram.len());
+        let moved: u64 = hist
+            .iter()
+            .zip(&cpu.histogram)
+            .map(|(a, b)| a.abs_diff(*b))
+            .sum();
+        assert_eq!(hist.iter().sum::<u64>(), cpu.histogram.iter().sum::<u64>());
+        let filter = eyelight_adapt::PercentileFilter::default();
+        let (mc, mg) = (
+            eyelight_adapt::stimulus::meter(&cpu, filter),
+            eyelight_adapt::stimulus::meter(&gpu.with_histogram(hist), filter),
+        );
+        eprintln!(
+            "{name}: histogram counts moved {moved}, metered rel. error {:.2e}",
+            rel(mc, mg)
+        );
+        assert!(
+            moved as f64 <= 1e-4 * px.len() as f64,
+            "{name}: {moved} moved"
+        );
+        assert!(rel(mc, mg) <= 1e-5, "{name}: metered cpu {mc:e} gpu {mg:e}");
     }
 }
 

@@ -6,7 +6,7 @@
 //! partial last chunk):
 //!
 //! - the same fallback, used counts within 0.01 % of the pixels (printed;
-//!   exact on the photographs on lavapipe);
+//!   equal on every frame here on lavapipe);
 //! - chromaticity within 0.01° of the CPU's: the angle between the GPU and
 //!   CPU white RGB vectors (printed; at most 4e-6° on lavapipe), and RGB to
 //!   1e-5 relative;

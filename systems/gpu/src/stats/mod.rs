@@ -96,6 +96,30 @@ pub struct GpuLuminanceStats {
     pub percentiles: [f64; 7],
 }
 
+impl GpuLuminanceStats {
+    /// The CPU's `LuminanceStats` of the same frame: these numbers and the
+    /// `histogram` from [`LuminanceStatsPass::read_histogram`] (what
+    /// `eyelight_adapt::meter` reads).
+    pub fn with_histogram(&self, histogram: Vec<u64>) -> eyelight_image::LuminanceStats {
+        eyelight_image::LuminanceStats {
+            pixels: self.pixels,
+            finite: self.finite,
+            nan: self.nan,
+            inf: self.inf,
+            negative: self.negative,
+            denormal: self.denormal,
+            zero: self.zero,
+            out_of_gamut: self.out_of_gamut,
+            min: self.min,
+            max: self.max,
+            min_positive: self.min_positive,
+            log_average: self.log_average,
+            delta: self.delta,
+            histogram,
+        }
+    }
+}
+
 /// The luminance-statistics pass, with every buffer it needs for frames of
 /// up to `capacity` pixels.
 pub struct LuminanceStatsPass {
@@ -152,7 +176,7 @@ impl LuminanceStatsPass {
             let histogram = buf(
                 "stats histogram",
                 HIST_BINS as u64 * 4,
-                U::STORAGE | U::COPY_DST,
+                U::STORAGE | U::COPY_DST | U::COPY_SRC,
             );
             let summary = buf(
                 "stats summary",
@@ -354,6 +378,20 @@ impl LuminanceStatsPass {
             delta,
             percentiles,
         })
+    }
+
+    /// Waits for the last [`LuminanceStatsPass::encode`]d frame and reads
+    /// its whole log histogram back ([`HIST_BINS`] counts of positive
+    /// luminances, `eyelight_image::stats::hist_bin`'s bins; 127 KB, through
+    /// a staging buffer made per call): for tools that meter the histogram
+    /// on the CPU ([`GpuLuminanceStats::with_histogram`]), not for a
+    /// real-time frame.
+    pub fn read_histogram(&self, ctx: &GpuContext) -> Result<Vec<u64>, GpuError> {
+        let bytes = ctx.read_buffer(&self.histogram, HIST_BINS as u64 * 4)?;
+        Ok(bytes
+            .chunks_exact(4)
+            .map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]]) as u64)
+            .collect())
     }
 
     /// Uploads `pixels`, runs the pass and reads the result back.

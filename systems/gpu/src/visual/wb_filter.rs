@@ -24,7 +24,6 @@
 use crate::context::{GpuContext, GpuError};
 use bytemuck::{Pod, Zeroable};
 use eyelight_image::filter::gaussian::{fir_radius, gaussian_kernel};
-use eyelight_whitebalance::estimate::MAX_P;
 
 use super::Slot;
 
@@ -36,8 +35,6 @@ pub const SHADER: &str = include_str!("wb_filter.wgsl");
 const MAX_RADIUS: usize = 128;
 /// Floats of the taps buffer: the kernel and the `(r + 1)²` table.
 const TAPS: usize = (2 * MAX_RADIUS + 1) + (MAX_RADIUS + 1) * (MAX_RADIUS + 1);
-
-const _: () = assert!(MAX_P <= 64.0);
 
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]

@@ -35,10 +35,11 @@
 //!   (computed on the CPU, uploaded); each filtered value is the CPU's
 //!   expression in the CPU's order, but a device may fuse a multiply and an
 //!   add (one rounding fewer), so values differ by an ulp or so, and a
-//!   pixel whose derivative squares to just about `f32::MAX` may overflow
-//!   on one side only (used counts then differ by a few pixels of 10⁵ on
-//!   the ×1e20 frames). Tests: chromaticity within 0.01° of the CPU's
-//!   (angular error of the RGB estimates), used counts within 0.01 %.
+//!   pixel whose derivative squares to just about `f32::MAX` could overflow
+//!   on one side only (and drop out of the used count there). Tests:
+//!   chromaticity within 0.01° of the CPU's (the angle between the RGB
+//!   estimates; at most 4e-6° on lavapipe), used counts within 0.01 %
+//!   (equal on every test frame on lavapipe, ×1e20 bands included).
 //!
 //! Reruns give the same bits (fixed-order trees, integer atomics). The
 //! filter stage's buffers (two frames of f32 RGB, two u32 masks) are made
@@ -253,7 +254,7 @@ impl WhiteBalancePass {
     }
 
     /// Makes the filter stage of the filtered estimators (device buffers of
-    /// about 33 bytes per pixel of capacity: two RGB f32 frames, two u32
+    /// 32 bytes per pixel of capacity: two RGB f32 frames, two u32
     /// masks), once; the first filtered estimate does it otherwise.
     pub fn enable_filters(&mut self, ctx: &GpuContext) -> Result<(), GpuError> {
         if self.filter.is_some() {

@@ -1,6 +1,8 @@
 // Image-space illuminant estimates of a linear Rec.709 frame, mirroring
-// `eyelight_whitebalance::estimate` for its unfiltered estimators (grey
-// world, shades of grey, white patch) with the CPU's chunks of 65536 pixels.
+// the reductions of `eyelight_whitebalance::estimate` (grey world, shades
+// of grey, white patch; the filtered estimators run `power_chunks` on the
+// output of wb_filter.wgsl, NaN where excluded) with the CPU's chunks of
+// 65536 pixels.
 //
 // A pixel is usable when every channel c has 0 <= c < clip and c finite.
 //
