@@ -444,7 +444,11 @@ impl GpuSequence {
     }
 
     /// One frame of the visual system with the CPU model's adaptation:
-    /// the display pixels (linear) and the adapted white.
+    /// the display pixels (linear) and the adapted white. A cut starts the
+    /// visual system's white balance over from the frame's estimate, as the
+    /// CPU's `reset` does, except when that estimate fell back (no usable
+    /// white): the CPU then keeps the adapted white, the visual system
+    /// starts from D65 (`VisualSystem::cut`).
     fn frame(
         &mut self,
         cut: bool,

@@ -97,6 +97,9 @@ fn bench(c: &mut Criterion) {
             stats.read(&ctx, n, 1e-6).unwrap()
         })
     });
+    // The statistics of the frame for the operators' context (run here too:
+    // a filter may have skipped the bench above).
+    submit(&|enc| stats.encode(&ctx, enc, n, 1e-6).unwrap());
     let s = stats.read(&ctx, n, 1e-6).unwrap();
     let fs = eyelight_gpu::visual::host::frame_stats(&s);
     let fctx = FrameContext {
