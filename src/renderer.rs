@@ -13,6 +13,12 @@
 //! it (the camera surfels), so no light counts twice. Pixels that see no
 //! surface show the scene's sky luminance (black without one); the sky lights
 //! the scene only through a light that stands in for it.
+//!
+//! A frame may also carry illuminant evidence for white balance in the 3D
+//! context ([`FrameIlluminants`]: emitter mask, surface irradiance, the
+//! irradiance at the eye from the LPV and from a cube map), made on the GPU by
+//! `eyelight_gpu::illuminant` when [`FrameInputs::illuminants`] asks for it
+//! and only then; its passes are set up at the first frame that asks.
 
 use anyhow::{bail, Context, Result};
 use eyelight_gpu::frame::{Light as GpuLight, ObjectTransform, TextureData, NO_TEXTURE};
