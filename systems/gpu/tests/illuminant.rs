@@ -2,15 +2,17 @@
 //! known from outside the code under test —
 //! - surface irradiance: on a plane under one point light, `Σ Y(E)·E / Σ Y(E)` of the closed
 //!   form `E = I cos θ / d²` at each pixel's CPU ray hit (1e-3 relative), with sky pixels left
-//!   out;
+//!   out; with the LPV on, the same of the closed-form direct `E` plus the indirect `E` read
+//!   from the frame's indirect term (`π·L/ρ`), to 0.5 %;
 //! - emitter mask: the pixels whose CPU ray first hits the emissive quad, plus the sky pixels
 //!   when the sky is non-black (exact, away from edges);
 //! - eye, punctual part: `Σ I cos θ / d²` at the eye (zero behind, zero when an occluder is in
 //!   the way);
 //! - eye, LPV part: the CPU lookup `eyelight_lpv::eye_irradiance` of the same propagated
 //!   volumes (1e-5 of its value);
-//! - eye, cube map: `π·Le` inside a closed box of uniform emission `Le` (1e-4 relative); its
-//!   texel weights sum to `π` and match a quadrature.
+//! - eye, cube map: `π·Le` inside a closed box of uniform emission `Le` (1e-4 relative), 0
+//!   when that emission is a stand-in lamp's (its punctual light counts instead); its texel
+//!   weights sum to `π` and match a quadrature.
 //!
 //! Also: no part asked → no pass recorded, and the picture is the same bits with or without
 //! evidence; reruns give identical bits. Needs an adapter (lavapipe in CI): none is a failure.
@@ -592,5 +594,123 @@ fn no_part_asked_records_no_pass_and_evidence_leaves_the_picture_alone() {
         };
         assert_eq!(b(&ev), b(other));
         assert_eq!(ev.emitter_mask, other.emitter_mask);
+    }
+}
+
+#[test]
+fn eye_cube_leaves_out_the_emission_of_a_lamp_a_punctual_light_stands_in_for() {
+    // The same box, its emission flagged as a stand-in's (w = 0): the lamp reaches the eye as
+    // its punctual light, so the cube counts only the reflected light (albedo 0: none).
+    let mut data = emitting_box([2.0, 3.0, 4.0]);
+    data.materials[0].emission[3] = 0.0;
+    let cam = Camera {
+        position: Vec3::new(0.3, 0.8, 0.4),
+        ..camera()
+    };
+    let mut rig = Rig::new(&data, [0.0; 3], false, 16);
+    let parts = Parts {
+        eye_cube: true,
+        ..Parts::default()
+    };
+    let (_, ev, _) = rig.frame(&cam, &[], parts);
+    assert_eq!(ev.eye_cube_rendered, Some([0.0; 3]));
+}
+
+#[test]
+fn surface_irradiance_with_indirect_light_adds_the_lpv_irradiance_of_each_pixel() {
+    // A floor and a wall under a point light with the LPV on: each pixel's irradiance is the
+    // closed-form direct E plus the indirect E the composition found, recovered from the
+    // frame's indirect term L = ρ·E/π (constant albedo ρ).
+    let half = 3.0;
+    let rho = [0.8f32, 0.6, 0.4];
+    let mut data = scene(vec![Material::new(rho, [0.0; 3])]);
+    rect(&mut data, 1, 0.0, [-half, -1.0], [half, half], 0);
+    rect(&mut data, 2, -1.0, [-half, 0.0], [half, 2.0], 0);
+    let light = Vec3::new(0.4, 1.5, -0.5);
+    let i = Vec3::new(90.0, 80.0, 60.0);
+    let cam = Camera {
+        position: Vec3::new(0.2, 2.0, 2.5),
+        forward: (Vec3::new(0.0, 0.3, -0.8) - Vec3::new(0.2, 2.0, 2.5)).normalize(),
+        ..camera()
+    };
+    let mut rig = Rig::new(&data, [0.0; 3], true, 8);
+    let parts = Parts {
+        surface_irradiance: true,
+        ..Parts::default()
+    };
+    let (_, ev, report) = rig.frame(&cam, &[Light::point(light, i)], parts);
+    assert!(report.vpls > 0);
+    let gi = rig.gi.as_ref().unwrap();
+    let bytes = rig
+        .ctx
+        .read_buffer(gi.indirect(), gi.indirect().size())
+        .unwrap();
+    let indirect: Vec<f32> = bytemuck::pod_collect_to_vec(&bytes);
+    // Σ Y(E)·E and Σ Y(E) with and without the indirect term.
+    let (mut full, mut direct_only) = ([0.0f64; 4], [0.0f64; 4]);
+    let mut skipped = 0;
+    for y in 0..H {
+        for x in 0..W {
+            let d = ray(&cam, x, y);
+            let o = cam.position;
+            let floor = hit_rect(o, d, 0.0, [-half, -1.0], [half, half]);
+            // The wall z = −1 (x across, y up), facing +z.
+            let wall = (d.z < 0.0)
+                .then(|| {
+                    let t = (-1.0 - o.z) / d.z;
+                    let p = o + d * t;
+                    let margin = (p.x + half).min(half - p.x).min(p.y).min(2.0 - p.y);
+                    (margin >= 0.0).then_some((t, margin))
+                })
+                .flatten();
+            let (t, margin, n) = match (floor, wall) {
+                (Some(f), Some(w)) if w.0 < f.0 => (w.0, w.1, Vec3::Z),
+                (Some(f), _) => (f.0, f.1, Vec3::Y),
+                (None, Some(w)) => (w.0, w.1, Vec3::Z),
+                (None, None) => continue,
+            };
+            if margin < 0.02 {
+                skipped += 1;
+                continue;
+            }
+            let p = o + d * t;
+            let to = light - p;
+            let e_d = i * (n.dot(to) / to.length()).max(0.0) / to.length_squared();
+            let k = 3 * (y * W + x) as usize;
+            let e_i =
+                [0, 1, 2].map(|c| std::f64::consts::PI * indirect[k + c] as f64 / rho[c] as f64);
+            let e_d = [e_d.x as f64, e_d.y as f64, e_d.z as f64];
+            for (sum, e) in [
+                (&mut full, [0, 1, 2].map(|c| e_d[c] + e_i[c])),
+                (&mut direct_only, e_d),
+            ] {
+                let w = luminance(e);
+                for c in 0..3 {
+                    sum[c] += w * e[c];
+                }
+                sum[3] += w;
+            }
+        }
+    }
+    let mean = |s: [f64; 4]| [0, 1, 2].map(|c| s[c] / s[3]);
+    let (want, without) = (mean(full), mean(direct_only));
+    let s = ev.surface.unwrap();
+    eprintln!(
+        "surface irradiance with LPV {:?}; by pixel: direct + indirect {want:?}, direct alone \
+         {without:?} ({skipped} edge pixels left out)",
+        s.mean
+    );
+    assert!(skipped < 300, "{skipped}");
+    for c in 0..3 {
+        // The indirect term matters here (≥ 2 % of the estimate) and is matched to 0.5 %.
+        assert!(
+            (want[c] - without[c]).abs() >= 0.02 * want[c],
+            "{want:?} vs {without:?}"
+        );
+        assert!(
+            (s.mean[c] - want[c]).abs() <= 0.005 * want[c],
+            "{:?} vs {want:?}",
+            s.mean
+        );
     }
 }
