@@ -5,6 +5,7 @@
 //! scene and its light propagation) and holds the command line.
 
 pub mod cli;
+pub mod lpv_auto;
 pub mod plot;
 pub mod preview;
 pub mod reference;

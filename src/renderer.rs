@@ -538,6 +538,9 @@ impl Renderer for GpuRenderer {
 /// The renderer settings of a scenario's `stages.renderer` (`None` for
 /// `gi: Off`): cascades, cells per side, propagation iterations, occlusion,
 /// bleeding dampening and RSM size; the rest keep [`GiSettings`]' defaults.
+/// `gi: Auto` is resolved before (`crate::lpv_auto::resolve_scenario`
+/// replaces it by `Lpv` or `Off`); unresolved, its fields are read as for
+/// `Lpv`.
 pub fn gi_settings_of(r: &eyelight_scene::scenario::RendererSettings) -> Option<GiSettings> {
     if r.gi == eyelight_scene::scenario::Gi::Off {
         return None;

@@ -1,10 +1,13 @@
 //! `eyelight render SCENE.gltf OUT.exr [--size WxH] [--camera N] [--gi off|lpv]
-//! [--indirect FILE] [LPV options]`: one frame of any glTF 2.0 file with
+//! [--indirect FILE] [LPV options | --lpv auto [--lpv-budget F] [--lpv-front
+//! FILE]]`: one frame of any glTF 2.0 file with
 //! `KHR_lights_punctual` lights, seen from its camera N, rendered on the GPU
 //! (direct light with shadow maps, plus by default the indirect light of
 //! cascaded light propagation volumes) to a linear EXR in cd/m² (written
 //! atomically); `--indirect` also writes the indirect term alone. How a user
-//! checks the renderer on their own scene.
+//! checks the renderer on their own scene. `--lpv auto` takes the
+//! configuration from the scene's measured front (`crate::lpv_auto`) and
+//! prints the budget and why it chose it.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -63,6 +66,29 @@ pub struct RenderArgs {
     /// LPV: reflective-shadow-map texels per side (1..=1024; default 64).
     #[arg(long)]
     pub rsm_size: Option<u32>,
+    /// `auto`: the cheapest configuration (possibly `gi off`) on the
+    /// scene's measured speed-against-error front within the error budget
+    /// (`--lpv-budget`); the front is `DIR/../sweeps/<scene>.csv` for a
+    /// scene `DIR/<scene>.gltf`, as `eyelight sweep` writes it, or
+    /// `--lpv-front`. Replaces `--gi` and the other LPV options.
+    #[arg(long, value_enum, value_name = "auto")]
+    pub lpv: Option<LpvMode>,
+    /// With `--lpv auto`: the share f (0..=1) of the error reduction of the
+    /// most accurate measured configuration over `gi off` that may be given
+    /// up: HDR relative MSE ≤ E_best + f·(E_off − E_best) [default: 0.1].
+    #[arg(long, value_name = "F", requires = "lpv")]
+    pub lpv_budget: Option<f64>,
+    /// With `--lpv auto`: the front to choose from (a sweep.csv of
+    /// `eyelight sweep`) instead of the scene's.
+    #[arg(long, value_name = "FILE", requires = "lpv")]
+    pub lpv_front: Option<PathBuf>,
+}
+
+/// `--lpv` modes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum LpvMode {
+    /// Chosen from the scene's measured front (`crate::lpv_auto`).
+    Auto,
 }
 
 impl RenderArgs {
@@ -124,6 +150,18 @@ pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
 }
 
 pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
+    if args.lpv.is_some() {
+        let mut given = args.lpv_flags_given();
+        given.retain(|f| *f != "--indirect");
+        if args.gi != GiMode::Lpv {
+            given.insert(0, "--gi");
+        }
+        if let Some(flag) = given.first() {
+            return Ok(crate::cli::tonemap::refuse(format_args!(
+                "{flag} names a configuration, --lpv auto chooses one: give one or the other"
+            )));
+        }
+    }
     if args.gi == GiMode::Off {
         if let Some(flag) = args.lpv_flags_given().first() {
             return Ok(crate::cli::tonemap::refuse(format_args!(
@@ -144,7 +182,25 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
             scene.cameras.len()
         );
     };
-    let gi = args.gi_settings();
+    let mut gi = args.gi_settings();
+    let mut auto_note = String::new();
+    if args.lpv == Some(LpvMode::Auto) {
+        let path = args
+            .lpv_front
+            .clone()
+            .unwrap_or_else(|| crate::lpv_auto::front_path_for_scene(&args.scene));
+        let front = crate::lpv_auto::read_front(&path, &args.scene.display().to_string())?;
+        let choice = crate::lpv_auto::choose(
+            front,
+            args.lpv_budget.unwrap_or(crate::lpv_auto::DEFAULT_BUDGET),
+        )?;
+        println!("{}", choice.explain());
+        gi = choice.config().gi;
+        auto_note = format!(" (--lpv auto: {})", choice.config().name);
+        if gi.is_none() && args.indirect.is_some() {
+            bail!("--indirect: --lpv auto chose gi off, which has no indirect term");
+        }
+    }
     if let Some(g) = &gi {
         if let Err(e) = g.config.validate().and(g.propagation.validate()) {
             let flag = match &e {
@@ -193,7 +249,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     }
     println!(
         "{}: {w}×{h}, {} triangles, {} lights ({} shadow layers, {} unshadowed; {} RSM layers, \
-         {} VPLs, {} overflows), camera {}; setup {:.0} ms, frame {:.0} ms on {}",
+         {} VPLs, {} overflows), camera {}; setup {:.0} ms, frame {:.0} ms on {}{auto_note}",
         args.out.display(),
         scene.triangle_count(),
         scene.lights.len(),

@@ -17,6 +17,10 @@
 //! - `adaptation.png`, the stimulus and the adaptation state over time;
 //! - `preview.png`, an animated PNG of the display frames at 10 frames per
 //!   second and at most 160 pixels wide (`crate::preview`);
+//! - `lpv_auto.txt` for a scenario with `gi: Auto`: the budget and the
+//!   configuration chosen from the scene's measured front, and why
+//!   (`crate::lpv_auto`; also printed at the start). A resumed run chooses
+//!   again from the front as it is then;
 //! - with `--snapshot-at N`, `snapshot_NNNNN.eyesnap` after tick N: the
 //!   world's state, the run's settings and every output's accumulated
 //!   state (`crate::world::snapshot`). `--resume` continues from it, and the
@@ -375,6 +379,11 @@ pub fn run(args: &RunArgs) -> anyhow::Result<ExitCode> {
         (None, None) => PathBuf::from(DEFAULT_SCENARIO),
     };
     let (mut scenario, scene) = world::load(&scenario_file)?;
+    // `gi: Auto`: the scene's measured front decides the renderer settings.
+    let auto = crate::lpv_auto::resolve_scenario(&scenario_file, &mut scenario)?;
+    if let Some(c) = &auto {
+        println!("{}", c.explain());
+    }
     let scenario_digest = file_digest(&scenario_file)?;
     let scene_digest = file_digest(&scenario.scene_path(&scenario_file))?;
     let plan = match &resumed {
@@ -426,6 +435,17 @@ pub fn run(args: &RunArgs) -> anyhow::Result<ExitCode> {
     };
     std::fs::create_dir_all(&out_dir)
         .with_context(|| format!("{}: cannot create the directory", out_dir.display()))?;
+    let auto_report = match &auto {
+        Some(c) => {
+            let path = out_dir.join("lpv_auto.txt");
+            write_atomic(&path, format!("{}\n", c.explain()).as_bytes())?;
+            format!(
+                "\n  {} (gi: Auto, the budget and the choice)",
+                path.display()
+            )
+        }
+        None => String::new(),
+    };
     let started = Instant::now();
     let (renderer, adapter): (Box<dyn Renderer>, String) = match plan.renderer {
         RendererKind::Gpu => {
@@ -644,7 +664,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<ExitCode> {
         None => String::new(),
     };
     println!(
-        "{}: {ticks} ticks ({} s) at {w}×{h} on {adapter} in {:.1} s{resumed_note}\n  {written} frames: frame_NNNNN.png (display, sRGB) and frame_NNNNN.exr (HDR, cd/m²), every {} ticks and the last\n  {} (deterministic per-tick rows)\n  {} (wall times)\n  {}\n  {}\n  {} (animated PNG, {} frames of {}×{} at {} ms){snapshot_note}\n  final digests: simulation {:016x}, world {:016x}",
+        "{}: {ticks} ticks ({} s) at {w}×{h} on {adapter} in {:.1} s{resumed_note}\n  {written} frames: frame_NNNNN.png (display, sRGB) and frame_NNNNN.exr (HDR, cd/m²), every {} ticks and the last\n  {} (deterministic per-tick rows)\n  {} (wall times)\n  {}\n  {}\n  {} (animated PNG, {} frames of {}×{} at {} ms){snapshot_note}{auto_report}\n  final digests: simulation {:016x}, world {:016x}",
         out_dir.display(),
         time_s(last.t_ns),
         started.elapsed().as_secs_f64(),

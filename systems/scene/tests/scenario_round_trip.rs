@@ -184,6 +184,7 @@ fn stages() -> impl Strategy<Value = Stages> {
                         occlusion,
                         dampening,
                         rsm_size,
+                        lpv_budget: None,
                     },
                     adaptation: AdaptationSettings {
                         model: ModelName::new(ADAPTATION_MODELS[m]).unwrap(),

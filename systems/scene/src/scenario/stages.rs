@@ -114,6 +114,12 @@ pub enum Gi {
     /// Dachsbacher 2010).
     #[default]
     Lpv,
+    /// The cheapest LPV configuration (or `Off`) on the scene's measured
+    /// speed-against-error front within an error budget (`lpv_budget`);
+    /// `cascades`, `grid`, `iterations`, `occlusion` and `dampening` are
+    /// then replaced by the chosen configuration's. The engine resolves it
+    /// before rendering (the root crate's `lpv_auto` module).
+    Auto,
 }
 
 /// Renderer and LPV settings.
@@ -134,6 +140,11 @@ pub struct RendererSettings {
     pub dampening: bool,
     /// Reflective-shadow-map side per light view, texels, 16-1024; default 64.
     pub rsm_size: u32,
+    /// With `gi: Auto`: the share of the error reduction the most accurate
+    /// measured configuration achieves over `gi: Off` that the choice may
+    /// give up, 0..=1; `None` (the default) is the engine's default, 0.1
+    /// (the root crate's `lpv_auto` module gives the rule). Only with `Auto`.
+    pub lpv_budget: Option<f64>,
 }
 
 impl Default for RendererSettings {
@@ -146,6 +157,7 @@ impl Default for RendererSettings {
             occlusion: true,
             dampening: true,
             rsm_size: 64,
+            lpv_budget: None,
         }
     }
 }
@@ -172,7 +184,16 @@ impl RendererSettings {
             ));
         }
         range("iterations", self.iterations, 0, 64)?;
-        range("rsm_size", self.rsm_size, 16, 1024)
+        range("rsm_size", self.rsm_size, 16, 1024)?;
+        match (self.lpv_budget, self.gi) {
+            (None, _) => Ok(()),
+            (Some(_), Gi::Off | Gi::Lpv) => Err((
+                "lpv_budget",
+                "lpv_budget: applies to gi: Auto only".to_owned(),
+            )),
+            (Some(b), Gi::Auto) if (0.0..=1.0).contains(&b) => Ok(()),
+            (Some(b), Gi::Auto) => Err(("lpv_budget", format!("lpv_budget: {b} is not in 0..=1"))),
+        }
     }
 }
 
