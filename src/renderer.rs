@@ -18,7 +18,7 @@ use anyhow::{bail, Context, Result};
 use eyelight_gpu::frame::{Light as GpuLight, ObjectTransform, TextureData, NO_TEXTURE};
 use eyelight_gpu::{
     Camera as GpuCamera, DirectRenderer, FrameReport, GiPasses, GiSettings, GpuContext, Material,
-    SceneBinding, SceneBuffers, SceneData, Vertex,
+    SceneBinding, SceneBuffers, SceneData, ShadowSettings, Vertex,
 };
 use eyelight_lpv::Cascade;
 use eyelight_scene::scenario::ObjectPose;
@@ -357,6 +357,19 @@ impl GpuRenderer {
         height: u32,
         gi: Option<GiSettings>,
     ) -> Result<GpuRenderer> {
+        Self::with_shadows(scene, width, height, gi, ShadowSettings::default())
+    }
+
+    /// As [`GpuRenderer::with_gi`], with the shadow-map budget `shadows`
+    /// (default: 24 layers of 1024²; `examples/skip_rules.rs` raises it to
+    /// measure what the budget's rule costs).
+    pub fn with_shadows(
+        scene: &Scene,
+        width: u32,
+        height: u32,
+        gi: Option<GiSettings>,
+        shadows: ShadowSettings,
+    ) -> Result<GpuRenderer> {
         let ctx = GpuContext::new()?;
         let sky = scene.sky.unwrap_or([0.0; 3]);
         let objects = ObjectIndex::of(scene);
@@ -365,7 +378,7 @@ impl GpuRenderer {
             bail!("the scene has no triangles to render");
         }
         let buffers = SceneBuffers::new(&ctx, &data).context("uploading the scene")?;
-        let mut direct = DirectRenderer::new(&ctx, width, height)?;
+        let mut direct = DirectRenderer::with_shadows(&ctx, width, height, shadows)?;
         direct.set_sky(sky);
         let binding = direct.bind(&ctx, &buffers);
         let gi = match gi {

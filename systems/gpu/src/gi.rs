@@ -3,7 +3,7 @@
 //! composition ([`crate::lpv::lookup`]) — Kaplanyan & Dachsbacher, "Cascaded Light
 //! Propagation Volumes for Real-Time Indirect Illumination" (I3D 2010).
 //!
-//! **Skips.** Model only what changed: when the lights, the object transforms, the cascades
+//! **Skips** (with [`GiSettings::skip_static`]). Model only what changed: when the lights, the object transforms, the cascades
 //! and (with camera surfels, which depend on the view) the camera are bit for bit those of
 //! the previous frame, injection and propagation are skipped and the previous propagated
 //! volumes are looked up again; the frame report counts each skip
@@ -43,6 +43,10 @@ pub struct GiSettings {
     /// Propagate only the cascades something was injected into (default true; exact: an
     /// empty cascade propagates to zeros). Costs one wait for the injection's counters.
     pub skip_empty: bool,
+    /// Skip injection and propagation of a frame whose inputs equal the previous frame's
+    /// (default true; exact, module documentation). `false` only to measure what the skip
+    /// saves (the root crate's `examples/skip_rules.rs`): there is no reason to turn it off.
+    pub skip_static: bool,
 }
 
 impl Default for GiSettings {
@@ -54,6 +58,7 @@ impl Default for GiSettings {
             rsm: RsmSettings::default(),
             camera_surfels: true,
             skip_empty: true,
+            skip_static: true,
         }
     }
 }
@@ -163,7 +168,7 @@ impl GiPasses {
             key.extend_from_slice(camera);
         }
         self.injected_now = false;
-        if key == self.key {
+        if self.settings.skip_static && key == self.key {
             report.lpv_skips += 1;
         } else {
             let snap = cascades.first().map_or(0.25, |c| c.cell_size);
