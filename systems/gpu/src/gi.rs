@@ -79,6 +79,9 @@ pub struct GiPasses {
     injected_now: bool,
     /// The injection's counts when read before the propagation (`skip_empty`).
     counts: Option<InjectCounts>,
+    /// Lights without an RSM in the volumes now on the device (reported again by a skipped
+    /// frame, whose indirect light they still lack).
+    without_rsm: u32,
 }
 
 impl GiPasses {
@@ -128,6 +131,7 @@ impl GiPasses {
             emissive_flux,
             injected_now: false,
             counts: None,
+            without_rsm: 0,
         })
     }
 
@@ -170,6 +174,7 @@ impl GiPasses {
         self.injected_now = false;
         if self.settings.skip_static && key == self.key {
             report.lpv_skips += 1;
+            report.without_rsm = self.without_rsm;
         } else {
             let snap = cascades.first().map_or(0.25, |c| c.cell_size);
             let r = self
@@ -177,6 +182,7 @@ impl GiPasses {
                 .encode_rsm(ctx, &mut enc, scene, &self.rsm_binding, lights, snap)?;
             report.rsm_layers = r.layers;
             report.without_rsm = r.without_rsm;
+            self.without_rsm = r.without_rsm;
             let texels = self.settings.rsm.size * self.settings.rsm.size;
             let mut batches = Vec::new();
             let mut bound = self.emissive_flux;

@@ -309,7 +309,8 @@ pub struct FrameReport {
     pub unshadowed: u32,
     /// Reflective-shadow-map layers rendered (0 without indirect light or when skipped).
     pub rsm_layers: u32,
-    /// Lights without an RSM (budget exhausted): they add no indirect light.
+    /// Lights without an RSM (budget exhausted): they add no indirect light (on a frame
+    /// that skips injection and propagation, those of the volumes it reuses).
     pub without_rsm: u32,
     /// Injections + propagations run this frame (0 or 1).
     pub lpv_runs: u32,
