@@ -165,7 +165,11 @@ fn measure(file: &Path, n: u64, (w, h): (u32, u32)) -> Result<(String, String)> 
         }
     }
     let window = start..start + n as usize;
-    let need = window.clone().map(|t| layers_needed(&all[t])).max().unwrap_or(1);
+    let need = window
+        .clone()
+        .map(|t| layers_needed(&all[t]))
+        .max()
+        .unwrap_or(1);
     let full = ShadowSettings {
         layers: need.max(ShadowSettings::default().layers),
         ..ShadowSettings::default()
@@ -205,10 +209,7 @@ fn measure(file: &Path, n: u64, (w, h): (u32, u32)) -> Result<(String, String)> 
     });
     let shadow_cut = push(Variant {
         gi: Some(base),
-        shadows: ShadowSettings {
-            layers: 1,
-            ..full
-        },
+        shadows: ShadowSettings { layers: 1, ..full },
     });
     let mut rsm_one = rsm_full;
     rsm_one.rsm.layers = 1;

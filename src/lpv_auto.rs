@@ -121,6 +121,9 @@ pub fn read_front(path: &Path, scene: &str) -> Result<Front> {
     parse_front(path, &text)
 }
 
+/// One row's tick, minimum time (ms), HDR relative MSE and ΔE (NaN without the column).
+type RowValues = (u64, f64, f64, f64);
+
 /// Parses a front file's text (`path` only names it in errors).
 pub fn parse_front(path: &Path, text: &str) -> Result<Front> {
     let p = path.display();
@@ -144,7 +147,7 @@ pub fn parse_front(path: &Path, text: &str) -> Result<Front> {
     );
     let c_de = cols.iter().position(|c| *c == "delta_e76");
     // (config, its rows (tick, time, error, ΔE)) in first-appearance order.
-    let mut by_config: Vec<(Config, Vec<(u64, f64, f64, f64)>)> = Vec::new();
+    let mut by_config: Vec<(Config, Vec<RowValues>)> = Vec::new();
     for (i, line) in lines {
         let n = i + 1;
         if line.trim().is_empty() {
@@ -215,7 +218,7 @@ pub fn parse_front(path: &Path, text: &str) -> Result<Front> {
         .into_iter()
         .map(|(config, rows)| {
             let k = rows.len() as f64;
-            let mean = |g: fn(&(u64, f64, f64, f64)) -> f64| rows.iter().map(g).sum::<f64>() / k;
+            let mean = |g: fn(&RowValues) -> f64| rows.iter().map(g).sum::<f64>() / k;
             let de = mean(|r| r.3);
             Measured {
                 config,
