@@ -160,6 +160,31 @@ fn lpv_frame_is_direct_plus_indirect_and_static_frames_skip_exactly() {
         "skipping empty cascades changed the frame"
     );
 
+    // With the static-frame skip forced off (`GiSettings::skip_static`, for measurements) the
+    // repeated frame injects and propagates again, and gives the bits the skip reused.
+    let mut unskipped = GpuRenderer::with_gi(
+        &sc,
+        w,
+        h,
+        Some(GiSettings {
+            skip_static: false,
+            ..GiSettings::default()
+        }),
+    )
+    .unwrap();
+    unskipped.render(&input).unwrap();
+    let again = unskipped.render(&input).unwrap();
+    assert_eq!((again.report.lpv_runs, again.report.lpv_skips), (1, 0));
+    assert!(
+        again
+            .pixels
+            .iter()
+            .flatten()
+            .zip(second.pixels.iter().flatten())
+            .all(|(a, b)| a.to_bits() == b.to_bits()),
+        "the skipped frame differs from the same frame injected and propagated again"
+    );
+
     let mut moved = input.clone();
     moved.lights[0].position += Vec3::new(0.05, 0.0, 0.0);
     let third = lpv.render(&moved).unwrap();
