@@ -13,13 +13,19 @@
 //! it (the camera surfels), so no light counts twice. Pixels that see no
 //! surface show the scene's sky luminance (black without one); the sky lights
 //! the scene only through a light that stands in for it.
+//!
+//! A frame may also carry illuminant evidence for white balance in the 3D
+//! context ([`FrameIlluminants`]: emitter mask, surface irradiance, the
+//! irradiance at the eye from the LPV and from a cube map), made on the GPU by
+//! `eyelight_gpu::illuminant` when [`FrameInputs::illuminants`] asks for it
+//! and only then; its passes are set up at the first frame that asks.
 
 use anyhow::{bail, Context, Result};
 use eyelight_gpu::frame::{Light as GpuLight, ObjectTransform, TextureData, NO_TEXTURE};
 use eyelight_gpu::illuminant::{Evidence, IlluminantPass, Parts, DEFAULT_CUBE_SIZE};
 use eyelight_gpu::{
     Camera as GpuCamera, DirectRenderer, FrameReport, GiPasses, GiSettings, GpuContext, Material,
-    SceneBinding, SceneBuffers, SceneData, Vertex,
+    SceneBinding, SceneBuffers, SceneData, ShadowSettings, Vertex,
 };
 use eyelight_lpv::Cascade;
 use eyelight_scene::scenario::ObjectPose;
@@ -383,6 +389,19 @@ impl GpuRenderer {
         height: u32,
         gi: Option<GiSettings>,
     ) -> Result<GpuRenderer> {
+        Self::with_shadows(scene, width, height, gi, ShadowSettings::default())
+    }
+
+    /// As [`GpuRenderer::with_gi`], with the shadow-map budget `shadows`
+    /// (default: 24 layers of 1024²; `examples/skip_rules.rs` raises it to
+    /// measure what the budget's rule costs).
+    pub fn with_shadows(
+        scene: &Scene,
+        width: u32,
+        height: u32,
+        gi: Option<GiSettings>,
+        shadows: ShadowSettings,
+    ) -> Result<GpuRenderer> {
         let ctx = GpuContext::new()?;
         let sky = scene.sky.unwrap_or([0.0; 3]);
         let objects = ObjectIndex::of(scene);
@@ -391,7 +410,7 @@ impl GpuRenderer {
             bail!("the scene has no triangles to render");
         }
         let buffers = SceneBuffers::new(&ctx, &data).context("uploading the scene")?;
-        let mut direct = DirectRenderer::new(&ctx, width, height)?;
+        let mut direct = DirectRenderer::with_shadows(&ctx, width, height, shadows)?;
         direct.set_sky(sky);
         let binding = direct.bind(&ctx, &buffers);
         let gi = match gi {
@@ -634,6 +653,9 @@ fn frame_illuminants(e: Evidence) -> FrameIlluminants {
 /// The renderer settings of a scenario's `stages.renderer` (`None` for
 /// `gi: Off`): cascades, cells per side, propagation iterations, occlusion,
 /// bleeding dampening and RSM size; the rest keep [`GiSettings`]' defaults.
+/// `gi: Auto` is resolved before (`crate::lpv_auto::resolve_scenario`
+/// replaces it by `Lpv` or `Off`); unresolved, its fields are read as for
+/// `Lpv`.
 pub fn gi_settings_of(r: &eyelight_scene::scenario::RendererSettings) -> Option<GiSettings> {
     if r.gi == eyelight_scene::scenario::Gi::Off {
         return None;
