@@ -20,8 +20,9 @@
 //! 3. on the CPU: the adaptation model (`eyelight_adapt::Adapter::step`
 //!    with `dt`) on those statistics, the operator's per-frame constants or
 //!    table;
-//! 4. on the device: tone mapping and display encoding, and the draw into
-//!    the target.
+//! 4. on the device: tone mapping (a local operator's own passes first:
+//!    blurs or bilateral filters of the frame, `visual::local`) and display
+//!    encoding, and the draw into the target.
 //!
 //! Adaptation runs on the CPU as per-frame scalars: the models are a few
 //! f64 updates of a handful of state variables per frame (microseconds),
@@ -37,6 +38,7 @@
 
 use crate::context::{GpuContext, GpuError};
 use crate::stats::{GpuLuminanceStats, LuminanceStatsPass};
+use crate::visual::local::LocalPass;
 use crate::visual::tonemap::{DisplayEncoding, GpuOperator, ToneMapPass};
 use crate::visual::whitebalance::WhiteBalancePass;
 use crate::visual::Slot;
@@ -171,6 +173,8 @@ pub struct VisualSystem {
     prepare_group: wgpu::BindGroup,
     map_group: wgpu::BindGroup,
     operator: GpuOperator,
+    /// The passes of a local operator (`None` for the others).
+    local: Option<LocalPass>,
     load_layout: wgpu::BindGroupLayout,
     load_pipeline: wgpu::ComputePipeline,
     source: Option<wgpu::BindGroup>,
@@ -255,7 +259,24 @@ impl VisualSystem {
         let wb_group = wb.bind(&gpu, &input);
         let wb_work_group = wb.bind(&gpu, stats.input());
         let prepare_group = tonemap.bind_prepare(&gpu, &input, stats.input());
-        let map_group = tonemap.bind_map(&gpu, stats.input(), &display);
+        let local = if operator.is_local() {
+            Some(LocalPass::new(
+                &gpu,
+                operator.name(),
+                &settings.params,
+                width,
+                height,
+                stats.input(),
+            )?)
+        } else {
+            None
+        };
+        let map_group = tonemap.bind_map_local(
+            &gpu,
+            stats.input(),
+            &display,
+            local.as_ref().map(LocalPass::output),
+        );
         let (load_layout, load_pipeline, present) = gpu.checked(|| {
             let load_layout = d.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                 label: Some("load"),
@@ -364,6 +385,7 @@ impl VisualSystem {
             prepare_group,
             map_group,
             operator,
+            local,
             load_layout,
             load_pipeline,
             source: None,
@@ -607,6 +629,9 @@ impl VisualSystem {
             .gpu
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
+        if let Some(local) = &mut self.local {
+            local.encode(&self.gpu, &mut enc, &ctx);
+        }
         self.tonemap.encode_map(
             &self.gpu,
             &mut enc,

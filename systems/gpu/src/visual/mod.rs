@@ -8,6 +8,8 @@
 //!   deterministic reductions ([`WhiteBalancePass`]).
 //! - [`tonemap`]: the global operators and the colour options
 //!   ([`ToneMapPass`]).
+//! - [`local`]: the local operators (`reinhard-local`, `durand`, `ledda`)
+//!   with the device Gaussian and bilateral filters ([`LocalPass`]).
 //! - [`host`]: the per-frame API a host engine calls ([`VisualSystem`]),
 //!   and [`map_image`] for a still image.
 //! - `ecs` (cargo feature `ecs`): bevy_ecs resources and systems a host
@@ -16,6 +18,7 @@
 #[cfg(feature = "ecs")]
 pub mod ecs;
 pub mod host;
+pub mod local;
 pub mod tonemap;
 pub mod whitebalance;
 
@@ -24,6 +27,7 @@ pub use eyelight_adapt::ModelKind;
 /// The white-balance estimators and targets a host picks from.
 pub use eyelight_whitebalance::{Estimator, Target};
 pub use host::{map_image, VisualSettings, VisualState, VisualSystem, WhiteBalanceSettings};
+pub use local::{LocalPass, LOCAL_OPERATORS};
 pub use tonemap::{DisplayEncoding, GpuOperator, ToneMapPass, GPU_OPERATORS};
 pub use whitebalance::WhiteBalancePass;
 

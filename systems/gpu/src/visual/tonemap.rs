@@ -38,12 +38,14 @@
 //!   constants, then the appearance map, the cone share and the colour
 //!   exponent as `pattanaik`'s pixel model and `receptor_color` compute them.
 //!
-//! Not on the GPU yet: `ledda` (local adaptation) and the local operators
-//! `reinhard-local` and `durand`; [`GpuOperator::new`]
-//! refuses them with an error naming them.
+//! - The local operators `reinhard-local`, `durand` and `ledda`: their own
+//!   passes ([`super::local`]) write each pixel's display luminance and cone
+//!   share; this pass then restores colour from them as the CPU operators do
+//!   (`restore_color`; for `ledda` `receptor_color`, the cone share in
+//!   colour and the rest grey) and applies the gamut rule and the encoding.
 //!
 //! Per frame: two uniform writes (≤ 208 bytes), one table upload for
-//! Naka-Rushton, two dispatches. Nothing is allocated after
+//! Naka-Rushton, two dispatches (and a local operator's own). Nothing is allocated after
 //! [`ToneMapPass::new`] and [`GpuOperator::new`] (the table is sized for
 //! the whole f32 range once).
 
@@ -94,6 +96,9 @@ pub const GPU_OPERATORS: &[&str] = &[
     "aces",
     "agx",
     "pbr-neutral",
+    "reinhard-local",
+    "durand",
+    "ledda",
 ];
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -106,6 +111,9 @@ enum Kind {
     Aces(AcesFit),
     Agx,
     PbrNeutral,
+    /// A local operator: its display luminance (and cone share) comes from
+    /// its own passes; mode 10 restores colour, mode 11 the receptor colour.
+    Local { receptor: bool },
 }
 
 /// A tone-mapping operator as the GPU runs it: the CPU operator (for the
@@ -141,6 +149,8 @@ impl GpuOperator {
             "aces" => Kind::Aces(params.aces.fit),
             "agx" => Kind::Agx,
             "pbr-neutral" => Kind::PbrNeutral,
+            "reinhard-local" | "durand" => Kind::Local { receptor: false },
+            "ledda" => Kind::Local { receptor: true },
             other => {
                 return Err(GpuError::Unsupported(format!(
                     "tone mapping operator '{other}' does not run on the GPU yet (GPU: {})",
@@ -167,9 +177,18 @@ impl GpuOperator {
     }
 
     /// Whether the operator reads the scotopic log-average (mesopic,
-    /// pattanaik).
+    /// pattanaik, ledda).
     pub fn needs_scotopic(&self) -> bool {
-        matches!(self.kind, Kind::Mesopic | Kind::Pattanaik)
+        matches!(
+            self.kind,
+            Kind::Mesopic | Kind::Pattanaik | Kind::Local { receptor: true }
+        )
+    }
+
+    /// Whether the operator is a local one (its passes are
+    /// [`super::local::LocalPass`], recorded before [`ToneMapPass::encode_map`]).
+    pub fn is_local(&self) -> bool {
+        matches!(self.kind, Kind::Local { .. })
     }
 
     /// Pattanaik's three tables (`pattanaik::Tables::build`: the cone and
@@ -340,6 +359,8 @@ pub struct ToneMapPass {
     prepare_params: wgpu::Buffer,
     map_params: wgpu::Buffer,
     lut: wgpu::Buffer,
+    /// Bound in place of a local operator's output when there is none.
+    no_local: wgpu::Buffer,
     prepare_layout: wgpu::BindGroupLayout,
     map_layout: wgpu::BindGroupLayout,
     prepare: wgpu::ComputePipeline,
@@ -389,12 +410,13 @@ impl ToneMapPass {
                 3 * MAX_LUT as u64 * 4,
                 U::STORAGE | U::COPY_DST,
             );
+            let no_local = buf("tonemap no local output", 16, U::STORAGE);
             let prepare_layout =
                 super::layout(d, "prepare", &[Slot::Read, Slot::Uniform, Slot::Write]);
             let map_layout = super::layout(
                 d,
                 "tonemap",
-                &[Slot::Read, Slot::Uniform, Slot::Write, Slot::Read],
+                &[Slot::Read, Slot::Uniform, Slot::Write, Slot::Read, Slot::Read],
             );
             let module = |label, src: &str| {
                 d.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -426,6 +448,7 @@ impl ToneMapPass {
                 prepare_params,
                 map_params,
                 lut,
+                no_local,
                 prepare_layout,
                 map_layout,
                 prepare,
@@ -456,11 +479,29 @@ impl ToneMapPass {
         work: &wgpu::Buffer,
         out: &wgpu::Buffer,
     ) -> wgpu::BindGroup {
+        self.bind_map_local(ctx, work, out, None)
+    }
+
+    /// [`ToneMapPass::bind_map`] that also reads a local operator's output
+    /// (`(L_d, cone share)` per pixel, [`super::local::LocalPass::output`]).
+    pub fn bind_map_local(
+        &self,
+        ctx: &GpuContext,
+        work: &wgpu::Buffer,
+        out: &wgpu::Buffer,
+        local: Option<&wgpu::Buffer>,
+    ) -> wgpu::BindGroup {
         super::bind_buffers(
             &ctx.device,
             &self.map_layout,
             "tonemap",
-            &[work, &self.map_params, out, &self.lut],
+            &[
+                work,
+                &self.map_params,
+                out,
+                &self.lut,
+                local.unwrap_or(&self.no_local),
+            ],
         )
     }
 
@@ -644,6 +685,9 @@ impl ToneMapPass {
             Kind::PbrNeutral => {
                 p.mode = 5;
                 p.k = exposure(op.params.pbr_neutral.key, ctx) as f32;
+            }
+            Kind::Local { receptor } => {
+                p.mode = if receptor { 11 } else { 10 };
             }
         }
         gpu.queue

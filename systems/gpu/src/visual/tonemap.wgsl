@@ -9,6 +9,9 @@
 //     (eyelight_tonemap::color); 8 mesopic: the CPU operator's three
 //     per-frame tables (cone, rod, display), exact functions outside them;
 //   9 pattanaik: likewise, with its appearance map and receptor colour;
+//   10 reinhard-local, durand: L_d from the operator's own passes
+//     (`local`, local/*.wgsl), then the colour as for 6;
+//   11 ledda: L_d and the cone share from its passes, the receptor colour;
 //   1 Hable, 2 ACES (Hill), 3 ACES (Narkowicz), 4 AgX, 5 PBR Neutral: the
 //     published RGB curves with the constants the CPU computed this frame
 //     (eyelight_tonemap::curves::map_rgb's hard-input rules);
@@ -45,6 +48,8 @@ struct Map {
 @group(0) @binding(1) var<uniform> mp: Map;
 @group(0) @binding(2) var<storage, read_write> outp: array<f32>;
 @group(0) @binding(3) var<storage, read> lut: array<f32>;
+// A local operator's (L_d, cone share) per pixel (modes 10, 11).
+@group(0) @binding(4) var<storage, read> local: array<vec2<f32>>;
 
 fn finite(v: f32) -> bool {
     return (bitcast<u32>(v) & 0x7fffffffu) < INF_BITS;
@@ -257,14 +262,46 @@ fn into_gamut(c: vec3<f32>, ld: f32) -> vec3<f32> {
     return clamp(vec3<f32>(g) + t * (c - vec3<f32>(g)), vec3<f32>(0.0), vec3<f32>(1.0));
 }
 
-fn luminance_op(c: vec3<f32>) -> vec3<f32> {
+// receptor_color (eyelight_tonemap::receptor): the cone share of L_d in
+// colour (C / Y)^s, the rest grey, then the gamut rule.
+fn receptor_color(c: vec3<f32>, y: f32, ld0: f32, cone_share: f32, s: f32) -> vec3<f32> {
+    var ld = ld0;
+    if (ld > 1.0) {
+        ld = 1.0;
+    } else if (!(ld > 0.0)) {
+        return vec3<f32>(0.0);
+    }
+    let lc = ld * cone_share;
+    var cone = vec3<f32>(0.0);
+    if (lc > 0.0 && normal_positive(y)) {
+        let inv = 1.0 / y;
+        if (s == 1.0) {
+            cone = vec3<f32>(lc * c.x * inv, lc * c.y * inv, lc * c.z * inv);
+        } else {
+            cone = lc * vec3<f32>(spow(c.x * inv, s), spow(c.y * inv, s), spow(c.z * inv, s));
+        }
+    }
+    let grey = ld * (1.0 - cone_share);
+    return into_gamut(cone + vec3<f32>(grey), ld);
+}
+
+fn luminance_op(c: vec3<f32>, i: u32) -> vec3<f32> {
     let w = mp.weights;
     let lw = w.x * c.x + w.y * c.y + w.z * c.z;
+    if (mp.mode == 11u) {
+        if (!normal_positive(lw)) {
+            return vec3<f32>(0.0);
+        }
+        let l = local[i];
+        return receptor_color(c, lw, l.x, l.y, mp.saturation);
+    }
     if (!normal_positive(lw)) {
         return vec3<f32>(0.0);
     }
     var g: f32;
-    if (mp.mode == 6u) {
+    if (mp.mode == 10u) {
+        g = local[i].x / lw;
+    } else if (mp.mode == 6u) {
         let scale = mp.c0.x;
         if (mp.c0.z != 0.0) {
             let l = scale * lw;
@@ -277,7 +314,10 @@ fn luminance_op(c: vec3<f32>) -> vec3<f32> {
     } else {
         g = lut_eval(lw);
     }
-    let ld = unit(g * lw);
+    var ld = unit(g * lw);
+    if (mp.mode == 10u) {
+        ld = local[i].x;
+    }
     if (!(ld > 0.0)) {
         return vec3<f32>(0.0);
     }
@@ -425,7 +465,7 @@ fn map(@builtin(global_invocation_id) gid: vec3<u32>,
     } else if (mp.mode == 9u) {
         o = pattanaik_op(c);
     } else if (mp.mode == 0u || mp.mode >= 6u) {
-        o = luminance_op(c);
+        o = luminance_op(c, i);
     } else {
         o = rgb_op(c);
     }

@@ -224,8 +224,9 @@ fn finite_range(src: &[f32]) -> (f32, f32) {
         )
 }
 
-/// `exp(−t²/(2σ²))` for `t = −r..=r`, `r = ⌈3σ⌉`, normalised to sum 1.
-pub(crate) fn gaussian_kernel(sigma: f32, out: &mut Vec<f32>) {
+/// `exp(−t²/(2σ²))` for `t = −r..=r`, `r = ⌈3σ⌉`, normalised to sum 1 (the
+/// grid's blur kernel; public for the GPU mirror).
+pub fn gaussian_kernel(sigma: f32, out: &mut Vec<f32>) {
     let r = (WINDOW_SIGMAS * sigma).ceil().max(1.0) as usize;
     out.clear();
     let inv = 1.0 / (2.0 * sigma as f64 * sigma as f64);

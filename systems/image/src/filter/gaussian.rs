@@ -105,8 +105,9 @@ fn check(src: &[f32], width: usize, height: usize, dst: &[f32]) {
     assert_eq!(dst.len(), n, "gaussian: dst is not width·height");
 }
 
-/// Renormalisation of a zero-extended FIR at each position of a line of `n`.
-fn fir_norm(k: &[f32], n: usize, out: &mut Vec<f32>) {
+/// Renormalisation of a zero-extended FIR at each position of a line of `n`
+/// (`1/Σ` of the taps that fall inside the line; public for the GPU mirror).
+pub fn fir_norm(k: &[f32], n: usize, out: &mut Vec<f32>) {
     let r = k.len() / 2;
     out.clear();
     out.extend((0..n).map(|i| {
@@ -232,8 +233,8 @@ fn fir_col(
 }
 
 /// Young & van Vliet 1995 coefficients `(B, b1/b0, b2/b0, b3/b0)` for σ
-/// (their eqs. 11b and 8c; σ ≥ 0.5).
-fn yvv_coefficients(sigma: f64) -> (f32, f32, f32, f32) {
+/// (their eqs. 11b and 8c; σ ≥ 0.5; public for the GPU mirror).
+pub fn yvv_coefficients(sigma: f64) -> (f32, f32, f32, f32) {
     let q = if sigma >= 2.5 {
         0.98711 * sigma - 0.96330
     } else {
@@ -277,8 +278,9 @@ fn yvv_line(buf: &mut [f32], c: (f32, f32, f32, f32)) {
 }
 
 /// Renormalisation of the recursive filter on a line of `n` (the filtered
-/// ones line, inverted).
-fn yvv_norm(
+/// ones line, inverted; public for the GPU mirror). `pad` zeros follow the
+/// line, `line` is scratch.
+pub fn yvv_norm(
     n: usize,
     pad: usize,
     c: (f32, f32, f32, f32),
