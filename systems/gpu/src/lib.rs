@@ -63,11 +63,20 @@ pub const SHADERS: &[(&str, &str)] = &[
     ("rsm/pack.wgsl", rsm::PACK_SHADER),
     ("stats/luminance.wgsl", stats::SHADER),
     ("visual/load.wgsl", visual::host::LOAD_SHADER),
-    ("visual/local/bilateral.wgsl", visual::local::bilateral::SHADER),
+    (
+        "visual/local/bilateral.wgsl",
+        visual::local::bilateral::SHADER,
+    ),
     ("visual/local/durand.wgsl", visual::local::durand::SHADER),
-    ("visual/local/gaussian.wgsl", visual::local::gaussian::SHADER),
+    (
+        "visual/local/gaussian.wgsl",
+        visual::local::gaussian::SHADER,
+    ),
     ("visual/local/ledda.wgsl", visual::local::ledda::SHADER),
-    ("visual/local/reinhard_local.wgsl", visual::local::reinhard_local::SHADER),
+    (
+        "visual/local/reinhard_local.wgsl",
+        visual::local::reinhard_local::SHADER,
+    ),
     ("visual/prepare.wgsl", visual::tonemap::PREPARE_SHADER),
     ("visual/present.wgsl", visual::host::PRESENT_SHADER),
     ("visual/tonemap.wgsl", visual::tonemap::SHADER),

@@ -113,7 +113,9 @@ enum Kind {
     PbrNeutral,
     /// A local operator: its display luminance (and cone share) comes from
     /// its own passes; mode 10 restores colour, mode 11 the receptor colour.
-    Local { receptor: bool },
+    Local {
+        receptor: bool,
+    },
 }
 
 /// A tone-mapping operator as the GPU runs it: the CPU operator (for the
@@ -416,7 +418,13 @@ impl ToneMapPass {
             let map_layout = super::layout(
                 d,
                 "tonemap",
-                &[Slot::Read, Slot::Uniform, Slot::Write, Slot::Read, Slot::Read],
+                &[
+                    Slot::Read,
+                    Slot::Uniform,
+                    Slot::Write,
+                    Slot::Read,
+                    Slot::Read,
+                ],
             );
             let module = |label, src: &str| {
                 d.create_shader_module(wgpu::ShaderModuleDescriptor {

@@ -8,16 +8,17 @@
 //! renormalised over what exists) and holes (non-finite samples have no
 //! weight; their own output is the spatial average around them).
 //!
-//! Determinism: the grid is filled by a gather (one thread per cell sums
-//! the pixels that reach it, in the CPU's row-then-column order), not by
-//! float atomics; the only atomics are integer maxima of order-preserving
+//! Determinism: the grid is filled without float atomics — one thread per
+//! grid column (spatial cell) owns that column's range cells and adds the
+//! pixels that reach it in the CPU's row-then-column order; the only atomics are integer maxima of order-preserving
 //! keys for the frame's finite range (exact whatever the order).
 //!
 //! The frame-dependent part of the geometry (the range origin, cell and
 //! depth) is computed on the device from that range, and the grid passes
 //! are dispatched indirectly over the cells in use; the grid buffers are
-//! sized once for the deepest grid the CPU would make at this frame size
-//! (at most `MAX_GRID_CELLS` cells, 128 MiB per buffer).
+//! sized once for the deepest grid the CPU could make at this frame size
+//! for a source of a bounded span (log10 of f32 values: [`LOG10_F32_SPAN`];
+//! never more than `MAX_GRID_CELLS` cells, 128 MiB per buffer).
 
 use eyelight_image::filter::bilateral::{
     gaussian_kernel, DEFAULT_SAMPLES_PER_SIGMA, EXACT_BELOW_SIGMA_S, MAX_GRID_CELLS,
@@ -37,6 +38,7 @@ const GEO_WORDS: u64 = 8 + 16;
 /// The bilateral pipelines, shared by the filters of an operator.
 pub(crate) struct BilateralPipelines {
     layout: wgpu::BindGroupLayout,
+    args_layout: wgpu::BindGroupLayout,
     range: wgpu::ComputePipeline,
     geometry: wgpu::ComputePipeline,
     splat: wgpu::ComputePipeline,
@@ -54,11 +56,17 @@ impl BilateralPipelines {
         let layout = layout(
             d,
             "bilateral",
-            &[Write, Write, Write, Write, Write, Write, Write, Read, Uniform],
+            &[Write, Write, Write, Write, Write, Write, Read, Uniform],
         );
+        let args_layout = super::super::layout(d, "bilateral dispatch", &[Write]);
         let pl = d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("bilateral"),
             bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let pl_geo = d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("bilateral geometry"),
+            bind_group_layouts: &[Some(&layout), Some(&args_layout)],
             immediate_size: 0,
         });
         let module = d.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -68,7 +76,7 @@ impl BilateralPipelines {
         let p = |e| compute_pipeline(d, &pl, &module, e);
         BilateralPipelines {
             range: p("range"),
-            geometry: p("geometry"),
+            geometry: compute_pipeline(d, &pl_geo, &module, "geometry"),
             splat: p("splat"),
             blur_x: p("blur_x"),
             blur_y: p("blur_y"),
@@ -77,6 +85,7 @@ impl BilateralPipelines {
             exact: p("exact"),
             identity: p("identity"),
             layout,
+            args_layout,
         }
     }
 }
@@ -96,17 +105,23 @@ pub(crate) struct Plan {
     gw: usize,
     gh: usize,
     max_depth: usize,
+    /// The deepest grid a source of the given span can need (≤ max_depth).
+    alloc_depth: usize,
     cell_s: f32,
 }
 
 impl Plan {
-    /// The CPU's choices for a `w × h` image and σ_s, σ_r.
-    pub(crate) fn new(w: usize, h: usize, sigma_s: f32, sigma_r: f32) -> Plan {
+    /// The CPU's choices for a `w × h` image and σ_s, σ_r, for a source
+    /// whose finite values span at most `max_span` (its units): the grid is
+    /// allocated only as deep as such a span can make it, which changes
+    /// nothing in the CPU's geometry.
+    pub(crate) fn new(w: usize, h: usize, sigma_s: f32, sigma_r: f32, max_span: f32) -> Plan {
         let none = Plan {
             method: Method::Identity,
             gw: 0,
             gh: 0,
             max_depth: 0,
+            alloc_depth: 0,
             cell_s: 1.0,
         };
         if !(sigma_s.is_finite() && sigma_s > 0.0 && sigma_r.is_finite() && sigma_r > 0.0) {
@@ -124,11 +139,14 @@ impl Plan {
         let gw = ((w - 1) as f32 / cell_s) as usize + 2;
         let gh = ((h - 1) as f32 / cell_s) as usize + 2;
         let max_depth = (MAX_GRID_CELLS / (gw * gh)).clamp(3, MAX_RANGE_CELLS);
+        // span/cell_r + 2 cells, the CPU's depth before any widening.
+        let deepest = (max_span as f64 / (sigma_r / k) as f64).ceil() as usize + 3;
         Plan {
             method: Method::Grid,
             gw,
             gh,
             max_depth,
+            alloc_depth: deepest.min(max_depth),
             cell_s,
         }
     }
@@ -136,7 +154,7 @@ impl Plan {
     /// Grid cells of the deepest grid (0 without a grid).
     pub(crate) fn cells(&self) -> usize {
         if self.method == Method::Grid {
-            self.gw * self.gh * self.max_depth
+            self.gw * self.gh * self.alloc_depth
         } else {
             0
         }
@@ -156,6 +174,11 @@ pub(crate) struct FilterBuffers<'a> {
     pub slot: u32,
 }
 
+/// The largest span of `log10` of f32 values, denormals included
+/// (`log10(f32::MAX) − log10(1e-45)` < 84): the sources of the operators'
+/// filters are such logs.
+pub(crate) const LOG10_F32_SPAN: f32 = 84.0;
+
 /// One bilateral filter of a fixed `w × h` image with fixed σ_s, σ_r.
 pub(crate) struct Bilateral {
     plan: Plan,
@@ -163,6 +186,7 @@ pub(crate) struct Bilateral {
     h: u32,
     args: wgpu::Buffer,
     group: wgpu::BindGroup,
+    args_group: wgpu::BindGroup,
 }
 
 /// A device buffer of `bytes` (at least 16) with `usage`.
@@ -188,9 +212,10 @@ impl Bilateral {
         h: usize,
         sigma_s: f32,
         sigma_r: f32,
+        max_span: f32,
         b: FilterBuffers,
     ) -> Result<Bilateral, GpuError> {
-        let plan = Plan::new(w, h, sigma_s, sigma_r);
+        let plan = Plan::new(w, h, sigma_s, sigma_r, max_span);
         let k = DEFAULT_SAMPLES_PER_SIGMA;
         let mut coef = Vec::new();
         let mut ks = 0usize;
@@ -251,15 +276,17 @@ impl Bilateral {
             &p.layout,
             "bilateral",
             &[
-                b.src, b.dst, b.grid_a, b.grid_b, &geo, b.keys, &args, &coef, &fixed,
+                b.src, b.dst, b.grid_a, b.grid_b, &geo, b.keys, &coef, &fixed,
             ],
         );
+        let args_group = bind_buffers(d, &p.args_layout, "bilateral dispatch", &[&args]);
         Ok(Bilateral {
             plan,
             w: w as u32,
             h: h as u32,
             args,
             group,
+            args_group,
         })
     }
 
@@ -281,8 +308,14 @@ impl Bilateral {
                 pass.set_pipeline(&p.range);
                 pass.dispatch_workgroups(rx, ry, 1);
                 pass.set_pipeline(&p.geometry);
+                pass.set_bind_group(1, &self.args_group, &[]);
                 pass.dispatch_workgroups(1, 1, 1);
-                for stage in [&p.splat, &p.blur_x, &p.blur_y, &p.blur_z] {
+                let columns = (self.plan.gw * self.plan.gh) as u32;
+                let groups = columns.div_ceil(64);
+                let x = groups.min(65535);
+                pass.set_pipeline(&p.splat);
+                pass.dispatch_workgroups(x, groups.div_ceil(x), 1);
+                for stage in [&p.blur_x, &p.blur_y, &p.blur_z] {
                     pass.set_pipeline(stage);
                     pass.dispatch_workgroups_indirect(&self.args, 0);
                 }

@@ -10,9 +10,10 @@
 //            f32 values (exact and order-independent);
 //   geometry one thread: the range cells (cell_r, depth gd, widened as the
 //            CPU widens them), the range kernel, the indirect dispatch size;
-//   splat    a gather: one thread per grid cell sums, rows then columns
+//   splat    one thread per grid column (x, y cell) adds, rows then columns
 //            ascending (the CPU's order), the trilinear weights of the
-//            pixels that reach it;
+//            pixels that reach it into the column's range cells: no cell
+//            is written by two threads;
 //   blur_x, blur_y, blur_z  separable Gaussian of the grid;
 //   slice    trilinear num/den per pixel, back in image units.
 
@@ -61,9 +62,11 @@ struct Geo {
 @group(0) @binding(3) var<storage, read_write> grid_b: array<vec2<f32>>;
 @group(0) @binding(4) var<storage, read_write> geo: Geo;
 @group(0) @binding(5) var<storage, read_write> mm: array<atomic<u32>, 8>;
-@group(0) @binding(6) var<storage, read_write> args: array<u32, 3>;
-@group(0) @binding(7) var<storage, read> coef: array<f32>;
-@group(0) @binding(8) var<uniform> fx: Fixed;
+@group(0) @binding(6) var<storage, read> coef: array<f32>;
+@group(0) @binding(7) var<uniform> fx: Fixed;
+// The indirect dispatch of the grid passes: its own group, bound only to
+// the geometry pass (a buffer cannot be storage and indirect in one pass).
+@group(1) @binding(0) var<storage, read_write> args: array<u32, 3>;
 
 fn finite(v: f32) -> bool {
     return (bitcast<u32>(v) & 0x7fffffffu) < INF_BITS;
@@ -195,24 +198,29 @@ fn range_value(z: f32) -> f32 {
     return clamp(geo.r0 + max(z, 0.0) * geo.cell_r, geo.r0, geo.r1);
 }
 
-@compute @workgroup_size(256)
+// One thread per grid column (i, j): it owns the column's gd cells, zeroes
+// them and adds the trilinear weights of every pixel that reaches the
+// column, rows then columns ascending: each cell receives the CPU's
+// contributions in the CPU's order, and no two threads write one cell.
+@compute @workgroup_size(64)
 fn splat(@builtin(global_invocation_id) gid: vec3<u32>,
     @builtin(num_workgroups) nwg: vec3<u32>) {
-    let c = cell_index(gid, nwg);
-    let gd = geo.gd;
-    if (c >= fx.gw * fx.gh * gd) {
+    let ij = gid.x + gid.y * nwg.x * 64u;
+    if (ij >= fx.gw * fx.gh || geo.empty != 0u) {
         return;
     }
-    let z = c % gd;
-    let ij = c / gd;
+    let gd = geo.gd;
     let i = ij % fx.gw;
     let j = ij / fx.gw;
+    let col = ij * gd;
+    for (var z = 0u; z < gd; z++) {
+        grid_a[col + z] = vec2<f32>(0.0);
+    }
     let cs = fx.cell_s;
     let y_lo = u32(max(floor((f32(j) - 1.0) * cs), 0.0));
     let y_hi = min(u32(ceil((f32(j) + 1.0) * cs)), fx.h - 1u);
     let x_lo = u32(max(floor((f32(i) - 1.0) * cs) - 1.0, 0.0));
     let x_hi = min(u32(ceil((f32(i) + 1.0) * cs)) + 1u, fx.w - 1u);
-    var acc = vec2<f32>(0.0);
     for (var y = y_lo; y <= y_hi; y++) {
         let gy = f32(y) / cs;
         let wy = 1.0 - abs(gy - f32(j));
@@ -236,18 +244,12 @@ fn splat(@builtin(global_invocation_id) gid: vec3<u32>,
                 continue;
             }
             let rc = range_coord(v);
-            if (rc.zi == z) {
-                let w0 = wy * wx * (1.0 - rc.fz);
-                acc.x += w0 * rc.z;
-                acc.y += w0;
-            } else if (rc.zi + 1u == z) {
-                let w1 = wy * wx * rc.fz;
-                acc.x += w1 * rc.z;
-                acc.y += w1;
-            }
+            let w0 = wy * wx * (1.0 - rc.fz);
+            let w1 = wy * wx * rc.fz;
+            grid_a[col + rc.zi] += vec2<f32>(w0 * rc.z, w0);
+            grid_a[col + rc.zi + 1u] += vec2<f32>(w1 * rc.z, w1);
         }
     }
-    grid_a[c] = acc;
 }
 
 // grid_a -> grid_b along x.

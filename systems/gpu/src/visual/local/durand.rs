@@ -12,7 +12,7 @@ use bytemuck::{Pod, Zeroable};
 use eyelight_tonemap::durand::{Durand, DurandParams};
 use eyelight_tonemap::FrameContext;
 
-use super::bilateral::{Bilateral, BilateralPipelines, FilterBuffers, Plan};
+use super::bilateral::{Bilateral, BilateralPipelines, FilterBuffers, Plan, LOG10_F32_SPAN};
 use super::{grid_buffers, luminance_weights, module, pipeline_layout, storage, uniform};
 use crate::context::{GpuContext, GpuError};
 use crate::visual::{bind_buffers, compute_pipeline, layout, Slot};
@@ -69,7 +69,7 @@ impl DurandGpu {
         };
         let logi = storage(gpu, "durand log luminance", pixels)?;
         let base = storage(gpu, "durand base", pixels)?;
-        let (ga, gb) = grid_buffers(gpu, Plan::new(w, h, ss, sr).cells())?;
+        let (ga, gb) = grid_buffers(gpu, Plan::new(w, h, ss, sr, LOG10_F32_SPAN).cells())?;
         let bilateral_p = BilateralPipelines::new(d);
         let bilateral = Bilateral::new(
             d,
@@ -78,6 +78,7 @@ impl DurandGpu {
             h,
             ss,
             sr,
+            LOG10_F32_SPAN,
             FilterBuffers {
                 src: &logi,
                 dst: &base,
@@ -106,7 +107,12 @@ impl DurandGpu {
         })
     }
 
-    pub(crate) fn encode(&self, gpu: &GpuContext, enc: &mut wgpu::CommandEncoder, ctx: &FrameContext) {
+    pub(crate) fn encode(
+        &self,
+        gpu: &GpuContext,
+        enc: &mut wgpu::CommandEncoder,
+        ctx: &FrameContext,
+    ) {
         let (la, a) = (ctx.stats.log_average, ctx.adaptation.cone);
         let shift = if la > 0.0 && a > 0.0 && la.is_finite() && a.is_finite() {
             (la.log10() - a.log10()) as f32
@@ -121,7 +127,8 @@ impl DurandGpu {
             w: luminance_weights(),
             _pad: 0.0,
         };
-        gpu.queue.write_buffer(&self.params, 0, bytemuck::bytes_of(&p));
+        gpu.queue
+            .write_buffer(&self.params, 0, bytemuck::bytes_of(&p));
         let (gx, gy) = crate::visual::tonemap::grid(self.pixels);
         let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some("durand"),

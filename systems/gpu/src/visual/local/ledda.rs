@@ -18,7 +18,7 @@ use eyelight_eye::{d65_scotopic_ratio, sane_adaptation, ADAPTATION_RANGE};
 use eyelight_tonemap::ledda::{LeddaCurve, LeddaParams, ALPHA};
 use eyelight_tonemap::FrameContext;
 
-use super::bilateral::{Bilateral, BilateralPipelines, FilterBuffers, Plan};
+use super::bilateral::{Bilateral, BilateralPipelines, FilterBuffers, Plan, LOG10_F32_SPAN};
 use super::{grid_buffers, luminance_weights, module, pipeline_layout, storage, uniform};
 use crate::context::{GpuContext, GpuError};
 use crate::visual::{bind_buffers, compute_pipeline, layout, Slot};
@@ -95,7 +95,10 @@ impl LeddaGpu {
         let f_rod = storage(gpu, "ledda filtered rod", n)?;
         let bilateral_p = BilateralPipelines::new(d);
         let filters = if local {
-            let (ga, gb) = grid_buffers(gpu, Plan::new(w, h, sigma_s, sigma_r).cells())?;
+            let (ga, gb) = grid_buffers(
+                gpu,
+                Plan::new(w, h, sigma_s, sigma_r, LOG10_F32_SPAN).cells(),
+            )?;
             let f = |src, dst, slot| {
                 Bilateral::new(
                     d,
@@ -104,6 +107,7 @@ impl LeddaGpu {
                     h,
                     sigma_s,
                     sigma_r,
+                    LOG10_F32_SPAN,
                     FilterBuffers {
                         src,
                         dst,
@@ -120,7 +124,11 @@ impl LeddaGpu {
         };
         let ubuf = uniform(gpu, "ledda params", std::mem::size_of::<Params>() as u64);
         use Slot::*;
-        let l = layout(d, "ledda", &[Read, Write, Write, Read, Read, Write, Uniform]);
+        let l = layout(
+            d,
+            "ledda",
+            &[Read, Write, Write, Read, Read, Write, Uniform],
+        );
         let group = bind_buffers(
             d,
             &l,
@@ -142,7 +150,12 @@ impl LeddaGpu {
         })
     }
 
-    pub(crate) fn encode(&self, gpu: &GpuContext, enc: &mut wgpu::CommandEncoder, ctx: &FrameContext) {
+    pub(crate) fn encode(
+        &self,
+        gpu: &GpuContext,
+        enc: &mut wgpu::CommandEncoder,
+        ctx: &FrameContext,
+    ) {
         // Ledda::map's per-frame constants.
         let curve = LeddaCurve::new(&self.params);
         let gamma = self.gamma;
@@ -161,8 +174,8 @@ impl LeddaGpu {
             local_on: self.filters.is_some() as u32,
             _pad: 0,
             delta: delta as f32,
-            offset_cone: (sane_adaptation(ctx.adaptation.cone).log10()
-                - gamma * mean_cone.log10()) as f32,
+            offset_cone: (sane_adaptation(ctx.adaptation.cone).log10() - gamma * mean_cone.log10())
+                as f32,
             offset_rod: (sane_adaptation(ctx.adaptation.rod).log10() - gamma * mean_rod.log10())
                 as f32,
             gamma: gamma as f32,
@@ -180,7 +193,8 @@ impl LeddaGpu {
             wy: [wy[0], wy[1], wy[2], 0.0],
             ws: [ws[0], ws[1], ws[2], 0.0],
         };
-        gpu.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&p));
+        gpu.queue
+            .write_buffer(&self.uniform, 0, bytemuck::bytes_of(&p));
         let (gx, gy) = crate::visual::tonemap::grid(self.pixels);
         let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some("ledda"),

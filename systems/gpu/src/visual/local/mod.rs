@@ -76,7 +76,11 @@ pub(crate) fn fits(gpu: &GpuContext, what: &str, bytes: u64) -> Result<(), GpuEr
 }
 
 /// A storage buffer of `floats` f32 (checked against the device limit).
-pub(crate) fn storage(gpu: &GpuContext, label: &str, floats: usize) -> Result<wgpu::Buffer, GpuError> {
+pub(crate) fn storage(
+    gpu: &GpuContext,
+    label: &str,
+    floats: usize,
+) -> Result<wgpu::Buffer, GpuError> {
     let bytes = floats as u64 * 4;
     fits(gpu, label, bytes)?;
     Ok(bilateral::buffer(

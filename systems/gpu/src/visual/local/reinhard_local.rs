@@ -101,12 +101,18 @@ impl ReinhardLocalGpu {
                 )
             })
             .collect();
-        let frame = uniform(gpu, "reinhard-local frame", std::mem::size_of::<FrameParams>() as u64);
+        let frame = uniform(
+            gpu,
+            "reinhard-local frame",
+            std::mem::size_of::<FrameParams>() as u64,
+        );
         use Slot::*;
         let l = layout(
             d,
             "reinhard-local",
-            &[Read, Write, Read, Read, Write, Write, Write, Uniform, Uniform],
+            &[
+                Read, Write, Read, Read, Write, Write, Write, Uniform, Uniform,
+            ],
         );
         let groups = (0..n)
             .map(|i| {
@@ -149,7 +155,12 @@ impl ReinhardLocalGpu {
         })
     }
 
-    pub(crate) fn encode(&self, gpu: &GpuContext, enc: &mut wgpu::CommandEncoder, ctx: &FrameContext) {
+    pub(crate) fn encode(
+        &self,
+        gpu: &GpuContext,
+        enc: &mut wgpu::CommandEncoder,
+        ctx: &FrameContext,
+    ) {
         // The CPU operator's key and scale (ReinhardLocal::key_and_scale).
         let c = Reinhard::new(ReinhardParams {
             key: self.params.key,
@@ -166,7 +177,8 @@ impl ReinhardLocalGpu {
             w: luminance_weights(),
             _pad2: [0.0; 3],
         };
-        gpu.queue.write_buffer(&self.frame, 0, bytemuck::bytes_of(&p));
+        gpu.queue
+            .write_buffer(&self.frame, 0, bytemuck::bytes_of(&p));
         let (gx, gy) = crate::visual::tonemap::grid(self.pixels);
         let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some("reinhard-local"),
