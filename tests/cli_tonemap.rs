@@ -428,7 +428,7 @@ fn long_help_ends_with_the_readme_table_and_short_help_is_one_line_per_option() 
 }
 
 #[test]
-fn gpu_gives_the_cpu_display_values_and_refuses_what_it_lacks() {
+fn gpu_gives_the_cpu_display_values_for_every_operator() {
     // The GPU passes against the CPU pipeline (the specification), through
     // the command line: every GPU operator at its defaults, and one with
     // options and colour settings.
@@ -457,14 +457,19 @@ fn gpu_gives_the_cpu_display_values_and_refuses_what_it_lacks() {
             .zip(&gpu)
             .flat_map(|(a, b)| (0..3).map(move |c| (a[c] - b[c]).abs()))
             .fold(0.0f32, f32::max);
+        // The local operators' stated tolerance is 2e-3
+        // (systems/gpu/tests/visual_local.rs), the global ones' 1e-4.
+        let local = eyelight_gpu::visual::LOCAL_OPERATORS.contains(&case[1]);
+        let tol = if local { 2e-3 } else { 1e-4 };
         assert!(
-            worst <= 1e-4,
+            worst <= tol,
             "{case:?}: max abs display difference {worst}"
         );
     }
-    let msg = refused(&input, "gpu-durand.exr", &["--op", "durand", "--gpu"]);
-    assert!(
-        msg.starts_with("error: --gpu does not apply to --op durand: the GPU passes have reinhard"),
-        "{msg}"
-    );
+    // Every operator runs on the GPU: nothing is left to refuse by name.
+    let mut all = eyelight_gpu::visual::GPU_OPERATORS.to_vec();
+    all.sort_unstable();
+    let mut cpu = eyelight_tonemap::OPERATORS.to_vec();
+    cpu.sort_unstable();
+    assert_eq!(all, cpu);
 }

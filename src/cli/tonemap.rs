@@ -62,9 +62,10 @@ pub struct TonemapArgs {
     #[arg(long, value_name = "RUNS")]
     pub timing: Option<usize>,
     /// Tone map on the GPU (wgpu; Mesa lavapipe where there is no GPU)
-    /// through the visual system's passes, which match the CPU pipeline to
-    /// within 1e-4 of the display value: the global operators (reinhard,
-    /// naka-rushton, mesopic, pattanaik, hable, aces, agx, pbr-neutral), RGB
+    /// through the visual system's passes, which match the CPU pipeline:
+    /// the global operators (reinhard, naka-rushton, mesopic, pattanaik,
+    /// hable, aces, agx, pbr-neutral) to within 1e-4 of the display value,
+    /// the local ones (reinhard-local, durand, ledda) to within 2e-3; RGB
     /// inputs, `--calibrate off` or an absolute image.
     #[arg(long)]
     pub gpu: bool,

@@ -1,6 +1,7 @@
 //! Per-pass times of the visual system on a 1920×1080 frame: each GPU pass
 //! (white-balance estimate, balance + scale, luminance statistics, tone
-//! mapping) and the whole per-frame call, beside the CPU crates doing the
+//! mapping; a local operator with its own blur or bilateral passes) and the
+//! whole per-frame call, beside the CPU crates doing the
 //! same work (`eyelight_whitebalance::estimate`, `eyelight_tonemap::Pipeline`)
 //! in the same run. GPU times include the submit and the wait (lavapipe has
 //! no timestamp queries); the passes' inputs stay on the device.
@@ -10,7 +11,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use eyelight_gpu::visual::whitebalance::WhiteBalancePass;
-use eyelight_gpu::visual::{GpuOperator, ToneMapPass};
+use eyelight_gpu::visual::{GpuOperator, LocalPass, ToneMapPass};
 use eyelight_gpu::{GpuContext, LuminanceStatsPass, VisualSettings, VisualSystem};
 use eyelight_tonemap::{build, Frame, FrameContext, OperatorParams, Pipeline, PipelineOptions};
 use eyelight_whitebalance::{estimate, EstimateOptions, Estimator, ImageView, Scratch};
@@ -117,10 +118,22 @@ fn bench(c: &mut Criterion) {
             b.iter(|| p.run(&f, None, &mut out_cpu))
         });
         let mut op = GpuOperator::new(name, &params).unwrap();
+        // A local operator's own passes (blurs, bilateral filters) run
+        // before the tone-mapping pass, which reads their output.
+        let mut local = op.is_local().then(|| {
+            LocalPass::new(&ctx, name, &params, W as u32, H as u32, stats.input()).unwrap()
+        });
+        let local_map = local
+            .as_ref()
+            .map(|l| tm.bind_map_local(&ctx, stats.input(), &out, Some(l.output())));
         g.bench_function(format!("gpu tonemap {name}"), |b| {
             b.iter(|| {
                 let mut enc = ctx.device.create_command_encoder(&Default::default());
-                tm.encode_map(&ctx, &mut enc, &map, n, &mut op, &fctx, Default::default())
+                if let Some(l) = &mut local {
+                    l.encode(&ctx, &mut enc, &fctx);
+                }
+                let group = local_map.as_ref().unwrap_or(&map);
+                tm.encode_map(&ctx, &mut enc, group, n, &mut op, &fctx, Default::default())
                     .unwrap();
                 ctx.queue.submit([enc.finish()]);
                 ctx.wait().unwrap();

@@ -24,7 +24,7 @@
 
 use eyelight_adapt::{Adapter, ModelKind, Stimulus};
 use eyelight_gpu::visual::whitebalance::WhiteBalancePass;
-use eyelight_gpu::visual::GPU_OPERATORS;
+use eyelight_gpu::visual::{GPU_OPERATORS, LOCAL_OPERATORS};
 use eyelight_gpu::{map_image, GpuContext, VisualSettings, VisualSystem, WhiteBalanceSettings};
 use eyelight_hdr::{read_image, ReadOptions};
 use eyelight_tonemap::curves::AcesFit;
@@ -212,8 +212,12 @@ fn error(cpu: &[[f32; 3]], gpu: &[[f32; 3]]) -> (f64, f64) {
 /// (label, operator, params) for every GPU operator and the variants of
 /// the ones with modes.
 fn operators() -> Vec<(String, &'static str, OperatorParams)> {
+    // The local operators have their own parity test (tests/visual_local.rs,
+    // PSNR ≥ 60 dB: their filters sum in f32 where the CPU's bilateral
+    // grid keeps some geometry in f64).
     let mut v: Vec<(String, &'static str, OperatorParams)> = GPU_OPERATORS
         .iter()
+        .filter(|n| !LOCAL_OPERATORS.contains(n))
         .map(|n| (n.to_string(), *n, OperatorParams::default()))
         .collect();
     let mut p = OperatorParams::default();
@@ -545,11 +549,20 @@ fn bad_settings_are_one_clear_error() {
             .expect("refused")
             .to_string()
     };
+    // Every operator of the CPU crate runs on the GPU.
+    let mut cpu: Vec<&str> = eyelight_tonemap::OPERATORS.to_vec();
+    let mut gpu: Vec<&str> = GPU_OPERATORS.to_vec();
+    cpu.sort_unstable();
+    gpu.sort_unstable();
+    assert_eq!(cpu, gpu);
+    let mut params = OperatorParams::default();
+    params.reinhard_local.scales = 0;
     let e = bad(VisualSettings {
-        operator: "durand".into(),
+        operator: "reinhard-local".into(),
+        params,
         ..Default::default()
     });
-    assert!(e.contains("durand") && e.contains("GPU"), "{e}");
+    assert!(e.contains("reinhard-local") && e.contains("scales"), "{e}");
     let e = bad(VisualSettings {
         operator: "nope".into(),
         ..Default::default()
