@@ -102,6 +102,12 @@ fn bench(c: &mut Criterion) {
             stats.read(&ctx, n, 1e-6).unwrap()
         })
     });
+    // The prepared frame (unbalanced, unscaled) and its statistics, made
+    // here so that a filtered run (`-- --bench durand`) has them too.
+    submit(&|enc| {
+        tm.encode_prepare(&ctx, enc, &prep, n, None, 1.0).unwrap();
+        stats.encode(&ctx, enc, n, 1e-6).unwrap();
+    });
     let s = stats.read(&ctx, n, 1e-6).unwrap();
     let fs = eyelight_gpu::visual::host::frame_stats(&s);
     let fctx = FrameContext {
