@@ -457,14 +457,11 @@ fn gpu_gives_the_cpu_display_values_for_every_operator() {
             .zip(&gpu)
             .flat_map(|(a, b)| (0..3).map(move |c| (a[c] - b[c]).abs()))
             .fold(0.0f32, f32::max);
-        // The local operators' stated tolerance is 2e-3
+        // The local operators' largest stated tolerance is 1e-3
         // (systems/gpu/tests/visual_local.rs), the global ones' 1e-4.
         let local = eyelight_gpu::visual::LOCAL_OPERATORS.contains(&case[1]);
-        let tol = if local { 2e-3 } else { 1e-4 };
-        assert!(
-            worst <= tol,
-            "{case:?}: max abs display difference {worst}"
-        );
+        let tol = if local { 1e-3 } else { 1e-4 };
+        assert!(worst <= tol, "{case:?}: max abs display difference {worst}");
     }
     // Every operator runs on the GPU: nothing is left to refuse by name.
     let mut all = eyelight_gpu::visual::GPU_OPERATORS.to_vec();

@@ -65,7 +65,7 @@ pub struct TonemapArgs {
     /// through the visual system's passes, which match the CPU pipeline:
     /// the global operators (reinhard, naka-rushton, mesopic, pattanaik,
     /// hable, aces, agx, pbr-neutral) to within 1e-4 of the display value,
-    /// the local ones (reinhard-local, durand, ledda) to within 2e-3; RGB
+    /// the local ones (reinhard-local, durand, ledda) to within 1e-3; RGB
     /// inputs, `--calibrate off` or an absolute image.
     #[arg(long)]
     pub gpu: bool,

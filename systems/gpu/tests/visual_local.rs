@@ -4,9 +4,12 @@
 //! photographs (point-sampled down to at most 256 px a side) and on hard
 //! inputs (black, NaN/±Inf, negative, denormal, ×1e20 outliers):
 //!
-//! - PSNR ≥ 60 dB and a maximum absolute display error ≤ 2e-3 for every
-//!   operator, parameter variant and colour option, static and with an
-//!   adaptation state other than the frame's own (the figures are printed);
+//! - PSNR ≥ 60 dB and a maximum absolute display error per operator
+//!   ([`max_abs`]: reinhard-local 1e-4, durand 1e-3, ledda 5e-4, about ten
+//!   times what lavapipe gives) for every operator, parameter variant and
+//!   colour option, static and with an adaptation state other than the
+//!   frame's own (the figures are printed; `--gamut none` keeps values above
+//!   1, whose absolute error counts too);
 //!   the frames cover the recursive and FIR Gaussians, the bilateral grid
 //!   and the exact bilateral filter (frames under 100 px a side);
 //! - hard inputs stay finite and in [0, 1]; black stays exactly black;
@@ -92,7 +95,18 @@ fn error(cpu: &[[f32; 3]], gpu: &[[f32; 3]]) -> (f64, f64) {
 }
 
 const PSNR_MIN: f64 = 60.0;
-const MAX_ABS: f64 = 2e-3;
+
+/// The largest absolute display difference allowed for an operator
+/// (lavapipe, 2026-12-15: 4.9e-6, 1.3e-4 — on a `--gamut none` value of
+/// 5.4e4 — and 2.0e-5): f32 filters against the CPU's, whose bilateral
+/// grid keeps its range coordinate in f64; an 8-bit step is 3.9e-3.
+fn max_abs(name: &str) -> f64 {
+    match name {
+        "reinhard-local" => 1e-4,
+        "durand" => 1e-3,
+        _ => 5e-4,
+    }
+}
 
 /// (label, operator, params): the three operators and variants of their
 /// modes (automatic key, other scales; locality 0.5 and 0; other σ).
@@ -219,7 +233,7 @@ fn the_local_operators_match_the_cpu_pipeline() {
                 worst = (worst.0.min(psnr), worst.1.max(max));
                 let what = format!("{label} on {fname}, colour {ci}");
                 assert!(
-                    psnr >= PSNR_MIN && max <= MAX_ABS,
+                    psnr >= PSNR_MIN && max <= max_abs(name),
                     "{what}: {psnr:.1} dB, max {max:.2e}"
                 );
                 assert!(gpu.iter().flatten().all(|v| v.is_finite()), "{what}");
@@ -280,7 +294,7 @@ fn an_adapted_eye_gives_the_cpu_result_at_the_same_state() {
             a.cone
         );
         assert!(
-            psnr >= PSNR_MIN && max <= MAX_ABS,
+            psnr >= PSNR_MIN && max <= max_abs(name),
             "{name}: {psnr:.1} dB, max {max:.2e}"
         );
         // Not a burnt-out frame: most values are inside (0, 0.99).

@@ -298,9 +298,10 @@ fn luminance_op(c: vec3<f32>, i: u32) -> vec3<f32> {
     if (!normal_positive(lw)) {
         return vec3<f32>(0.0);
     }
-    var g: f32;
+    var g = 0.0;
     if (mp.mode == 10u) {
-        g = local[i].x / lw;
+        // L_d comes from the operator's passes (below), not from a gain.
+        g = 0.0;
     } else if (mp.mode == 6u) {
         let scale = mp.c0.x;
         if (mp.c0.z != 0.0) {
@@ -316,6 +317,7 @@ fn luminance_op(c: vec3<f32>, i: u32) -> vec3<f32> {
     }
     var ld = unit(g * lw);
     if (mp.mode == 10u) {
+        // Already in [0, 1] (reinhard_local.wgsl, durand.wgsl).
         ld = local[i].x;
     }
     if (!(ld > 0.0)) {

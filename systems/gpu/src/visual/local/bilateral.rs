@@ -161,6 +161,17 @@ impl Plan {
     }
 }
 
+/// What a filter is: a `w × h` image, σ_s (pixels), σ_r (the source's
+/// units) and the largest span of the source's finite values.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct FilterSpec {
+    pub w: usize,
+    pub h: usize,
+    pub sigma_s: f32,
+    pub sigma_r: f32,
+    pub max_span: f32,
+}
+
 /// The buffers of a filter: source and destination (`w·h` f32), the two
 /// grid buffers (`2·cells` f32 each, shared by the filters of an operator,
 /// used one after the other), the min/max keys (8 u32, shared; cleared
@@ -208,13 +219,16 @@ impl Bilateral {
     pub(crate) fn new(
         d: &wgpu::Device,
         p: &BilateralPipelines,
-        w: usize,
-        h: usize,
-        sigma_s: f32,
-        sigma_r: f32,
-        max_span: f32,
+        spec: FilterSpec,
         b: FilterBuffers,
     ) -> Result<Bilateral, GpuError> {
+        let FilterSpec {
+            w,
+            h,
+            sigma_s,
+            sigma_r,
+            max_span,
+        } = spec;
         let plan = Plan::new(w, h, sigma_s, sigma_r, max_span);
         let k = DEFAULT_SAMPLES_PER_SIGMA;
         let mut coef = Vec::new();

@@ -12,7 +12,9 @@ use bytemuck::{Pod, Zeroable};
 use eyelight_tonemap::durand::{Durand, DurandParams};
 use eyelight_tonemap::FrameContext;
 
-use super::bilateral::{Bilateral, BilateralPipelines, FilterBuffers, Plan, LOG10_F32_SPAN};
+use super::bilateral::{
+    Bilateral, BilateralPipelines, FilterBuffers, FilterSpec, Plan, LOG10_F32_SPAN,
+};
 use super::{grid_buffers, luminance_weights, module, pipeline_layout, storage, uniform};
 use crate::context::{GpuContext, GpuError};
 use crate::visual::{bind_buffers, compute_pipeline, layout, Slot};
@@ -74,11 +76,13 @@ impl DurandGpu {
         let bilateral = Bilateral::new(
             d,
             &bilateral_p,
-            w,
-            h,
-            ss,
-            sr,
-            LOG10_F32_SPAN,
+            FilterSpec {
+                w,
+                h,
+                sigma_s: ss,
+                sigma_r: sr,
+                max_span: LOG10_F32_SPAN,
+            },
             FilterBuffers {
                 src: &logi,
                 dst: &base,

@@ -18,7 +18,9 @@ use eyelight_eye::{d65_scotopic_ratio, sane_adaptation, ADAPTATION_RANGE};
 use eyelight_tonemap::ledda::{LeddaCurve, LeddaParams, ALPHA};
 use eyelight_tonemap::FrameContext;
 
-use super::bilateral::{Bilateral, BilateralPipelines, FilterBuffers, Plan, LOG10_F32_SPAN};
+use super::bilateral::{
+    Bilateral, BilateralPipelines, FilterBuffers, FilterSpec, Plan, LOG10_F32_SPAN,
+};
 use super::{grid_buffers, luminance_weights, module, pipeline_layout, storage, uniform};
 use crate::context::{GpuContext, GpuError};
 use crate::visual::{bind_buffers, compute_pipeline, layout, Slot};
@@ -103,11 +105,13 @@ impl LeddaGpu {
                 Bilateral::new(
                     d,
                     &bilateral_p,
-                    w,
-                    h,
-                    sigma_s,
-                    sigma_r,
-                    LOG10_F32_SPAN,
+                    FilterSpec {
+                        w,
+                        h,
+                        sigma_s,
+                        sigma_r,
+                        max_span: LOG10_F32_SPAN,
+                    },
                     FilterBuffers {
                         src,
                         dst,
