@@ -133,6 +133,14 @@ fn operators() -> Vec<(String, &'static str, OperatorParams)> {
     p.durand.contrast = 20.0;
     p.durand.sigma_spatial = 0.05;
     v.push(("durand c 20, σ_s 5 %".into(), "durand", p));
+    // σ_r = 0.01: the hard frame's log luminances span about 21 decades
+    // (1e-2 to 7e19 cd/m²), about 4300 range cells of σ_r/2, more than the
+    // 1024 the grid may have, so the range cell is
+    // widened (on the device, from the frame's range) and the range kernel
+    // has fewer than 2 samples per σ.
+    let mut p = OperatorParams::default();
+    p.durand.sigma_range = 0.01;
+    v.push(("durand σ_r 0.01 (widened range cells)".into(), "durand", p));
     let mut p = OperatorParams::default();
     p.ledda.locality = 0.5;
     v.push(("ledda locality 0.5".into(), "ledda", p));
