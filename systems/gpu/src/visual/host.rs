@@ -34,7 +34,8 @@
 //!
 //! No globals, no threads: everything lives in the [`VisualSystem`]. Every
 //! device buffer and pipeline is made in [`VisualSystem::new`]; per frame
-//! only uniforms and the operator table are written.
+//! only uniforms and the operator table are written (and, for a local
+//! operator, its 32 bytes of min/max keys cleared).
 
 use crate::context::{GpuContext, GpuError};
 use crate::stats::{GpuLuminanceStats, LuminanceStatsPass};
