@@ -11,7 +11,9 @@
 //!   frame's own (the figures are printed; `--gamut none` keeps values above
 //!   1, whose absolute error counts too);
 //!   the frames cover the recursive and FIR Gaussians, the bilateral grid
-//!   and the exact bilateral filter (frames under 100 px a side);
+//!   (with range cells widened past the grid's depth, σ_r = 0.01) and the
+//!   exact bilateral filter (frames under 100 px a side), one pixel and one
+//!   row;
 //! - hard inputs stay finite and in [0, 1]; black stays exactly black;
 //! - reruns give the same bits.
 //!
@@ -189,6 +191,9 @@ fn frames() -> Vec<(String, usize, usize, Vec<[f32; 3]>)> {
     }
     frames.push(("hard 240×100".into(), 240, 100, hard(24_000)));
     frames.push(("hard 36×20".into(), 36, 20, hard(720)));
+    // One pixel, and one row (every filter's border on both sides at once).
+    frames.push(("hard 1×1".into(), 1, 1, vec![[5.0, 4.0, 3.0]]));
+    frames.push(("hard 13×1".into(), 13, 1, hard(13)));
     frames
 }
 
