@@ -401,18 +401,8 @@ fn gpu_gives_the_cpu_frames_and_state_and_refuses_what_it_lacks() {
         assert!(!dir.exists());
         msg
     };
-    // An operator the GPU passes do not have (while there is one).
-    let gpu_ops = eyelight_gpu::visual::GPU_OPERATORS;
-    if let Some(op) = eyelight_tonemap::OPERATORS
-        .iter()
-        .find(|o| !gpu_ops.contains(o))
-    {
-        let msg = refuse(&["--op", op, "--model", "exponential"]);
-        assert!(
-            msg.starts_with(&format!("error: --gpu does not apply to --op {op}")),
-            "{msg}"
-        );
-    }
+    // Every operator has GPU passes (systems/gpu/tests/visual.rs checks
+    // GPU_OPERATORS against OPERATORS), so no operator is refused by name.
     // Frames of two sizes: one error line naming the frame.
     let e = common::eyelight(&[
         "sequence",

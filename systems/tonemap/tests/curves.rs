@@ -31,6 +31,58 @@ fn operators() -> Vec<Box<dyn ToneMapper>> {
     v
 }
 
+/// How far AgX may fall on the grey axis. Its published inset's rows sum
+/// to 1 only within 1.4e-4 (Wrensch 2023's constants), so the three
+/// channels of a grey reach the encoding's upper clamp at inputs up to
+/// 1.4e-4 apart, and between them the outset's negative off-diagonal
+/// terms lower the red output: the published operator itself, in f64,
+/// dips by 3.48e-6 there ([`published_agx_dips_at_the_upper_clamp`]).
+/// The f32 operator is allowed that plus the 1e-6 of the others.
+const AGX_GREY_DIP: f32 = 4.5e-6;
+
+/// AgX in f64 from the published constants (inset, log2 encoding over
+/// `agx_ev_range`, the sigmoid polynomial, the inverse inset, the 2.2
+/// power) for a grey of linear value `x`.
+fn published_agx_grey(x: f64) -> [f64; 3] {
+    let (lo, hi) = eyelight_tonemap::curves::agx_ev_range();
+    let inset = eyelight_tonemap::curves::AGX_INSET;
+    let outset = inset.inverse().unwrap();
+    let p = |e: f64| {
+        eyelight_tonemap::curves::AGX_POLYNOMIAL
+            .iter()
+            .rev()
+            .fold(0.0, |acc, &k| acc * e + k)
+    };
+    let v = inset.apply([x; 3]);
+    let s = v.map(|c| p((c.log2().clamp(lo, hi) - lo) / (hi - lo)));
+    outset.apply(s).map(|c| c.max(0.0).powf(2.2))
+}
+
+/// The published AgX is not monotone on the grey axis by a few 1e-6 at its
+/// upper clamp (see [`AGX_GREY_DIP`]): the largest fall of each channel
+/// over 2·10⁵ log-spaced greys within 0.01 EV of the clamp.
+#[test]
+fn published_agx_dips_at_the_upper_clamp() {
+    let (_, hi) = eyelight_tonemap::curves::agx_ev_range();
+    let mut best = [f64::NEG_INFINITY; 3];
+    let mut dip = [0.0f64; 3];
+    let n = 200_000;
+    for i in 0..=n {
+        let x = (hi - 0.01 + 0.02 * i as f64 / n as f64).exp2();
+        let y = published_agx_grey(x);
+        for k in 0..3 {
+            best[k] = best[k].max(y[k]);
+            dip[k] = dip[k].max(best[k] - y[k]);
+        }
+    }
+    assert!(dip[0] > 3.0e-6 && dip[0] < 3.6e-6, "red dip {dip:?}");
+    assert!(
+        dip[1] < 2e-7 && dip[2] < 2e-7,
+        "green and blue dips {dip:?}"
+    );
+    assert!((dip[0] as f32) + 1e-6 <= AGX_GREY_DIP);
+}
+
 /// A context for `px` from its own statistics (`static_adaptation`),
 /// with the scotopic log-average computed as the pipeline would.
 fn context(px: &[[f32; 3]]) -> FrameContext {
@@ -354,8 +406,9 @@ proptest! {
         let c = context_at(la);
         for mut op in operators() {
             let out = map(op.as_mut(), 2, 1, &[[lo as f32; 3], [hi as f32; 3]], &c);
+            let slack = if op.name() == "agx" { AGX_GREY_DIP } else { 1e-6 };
             for k in 0..3 {
-                prop_assert!(out[0][k] <= out[1][k] + 1e-6,
+                prop_assert!(out[0][k] <= out[1][k] + slack,
                     "{}: {lo} → {:?}, {hi} → {:?}", op.name(), out[0], out[1]);
             }
         }
