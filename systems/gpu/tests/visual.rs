@@ -26,39 +26,16 @@
 use eyelight_adapt::{Adapter, ModelKind, Stimulus};
 use eyelight_gpu::visual::whitebalance::WhiteBalancePass;
 use eyelight_gpu::visual::{GPU_OPERATORS, LOCAL_OPERATORS};
-use eyelight_gpu::{map_image, GpuContext, VisualSettings, VisualSystem, WhiteBalanceSettings};
-use eyelight_hdr::{read_image, ReadOptions};
+use eyelight_gpu::{map_image, VisualSettings, VisualSystem, WhiteBalanceSettings};
 use eyelight_tonemap::curves::AcesFit;
 use eyelight_tonemap::reinhard::{Key, White};
-use eyelight_tonemap::{
-    build, ColorOptions, Frame, Gamut, OperatorParams, Pipeline, PipelineOptions,
-};
+use eyelight_tonemap::{ColorOptions, Gamut, OperatorParams, PipelineOptions};
 use eyelight_whitebalance::{
     estimate, Estimate, EstimateOptions, Estimator, ImageView, Scratch, Target,
 };
-use std::path::Path;
 
-fn ctx() -> GpuContext {
-    GpuContext::new().unwrap_or_else(|e| panic!("{e}"))
-}
-
-/// A photograph downscaled by taking every `step`-th pixel of every
-/// `step`-th row (point sampling keeps the values' range).
-fn photo(name: &str, step: usize) -> (usize, usize, Vec<[f32; 3]>) {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../assets/hdr")
-        .join(name);
-    let img = read_image(&p, &ReadOptions::default()).unwrap_or_else(|e| panic!("{e}"));
-    let (w, h) = (img.width as usize, img.height as usize);
-    let (sw, sh) = (w / step, h / step);
-    let mut out = Vec::with_capacity(sw * sh);
-    for y in 0..sh {
-        for x in 0..sw {
-            out.push(img.pixels[y * step * w + x * step]);
-        }
-    }
-    (sw, sh, out)
-}
+mod common;
+use common::*;
 
 const PHOTOS: [&str; 3] = ["Desk.exr", "Garden.exr", "MtTamWest.exr"];
 
@@ -84,17 +61,6 @@ fn hard(n: usize, negative_zero: bool) -> Vec<[f32; 3]> {
             }
         })
         .collect()
-}
-
-fn upload(ctx: &GpuContext, px: &[[f32; 3]]) -> wgpu::Buffer {
-    let buf = ctx.device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("test input"),
-        size: (px.len() * 12) as u64,
-        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
-    ctx.queue.write_buffer(&buf, 0, bytemuck::cast_slice(px));
-    buf
 }
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -179,26 +145,6 @@ fn white_balance_estimates_match_the_cpu() {
     }
 }
 
-/// PSNR (peak 1) and the largest absolute difference.
-fn error(cpu: &[[f32; 3]], gpu: &[[f32; 3]]) -> (f64, f64) {
-    let mut se = 0.0f64;
-    let mut max = 0.0f64;
-    for (a, b) in cpu.iter().zip(gpu) {
-        for c in 0..3 {
-            let d = (a[c] as f64 - b[c] as f64).abs();
-            se += d * d;
-            max = max.max(d);
-        }
-    }
-    let mse = se / (3 * cpu.len()) as f64;
-    let psnr = if mse == 0.0 {
-        f64::INFINITY
-    } else {
-        -10.0 * mse.log10()
-    };
-    (psnr, max)
-}
-
 /// (label, operator, params) for every GPU operator and the variants of
 /// the ones with modes.
 fn operators() -> Vec<(String, &'static str, OperatorParams)> {
@@ -227,30 +173,6 @@ fn operators() -> Vec<(String, &'static str, OperatorParams)> {
     p.naka_rushton.n = 0.9;
     v.push(("naka-rushton n 0.9".into(), "naka-rushton", p));
     v
-}
-
-fn cpu_map(
-    name: &str,
-    params: &OperatorParams,
-    options: PipelineOptions,
-    w: usize,
-    h: usize,
-    px: &[[f32; 3]],
-) -> Vec<[f32; 3]> {
-    let mut p = Pipeline::new(build(name, params).unwrap(), options);
-    let mut out = vec![[0.0; 3]; px.len()];
-    p.run(&Frame::new(w, h, px).unwrap(), None, &mut out);
-    out
-}
-
-fn settings(name: &str, params: &OperatorParams, options: PipelineOptions) -> VisualSettings {
-    VisualSettings {
-        operator: name.into(),
-        params: params.clone(),
-        pipeline: options,
-        adaptation: None,
-        ..Default::default()
-    }
 }
 
 #[test]
@@ -285,7 +207,7 @@ fn every_gpu_operator_matches_the_cpu_pipeline() {
                     color: *color,
                     ..Default::default()
                 };
-                let cpu = cpu_map(name, &params, options, *w, *h, px);
+                let cpu = cpu_map(name, &params, options, *w, *h, px, None);
                 let (gpu, _) = map_image(
                     &ctx,
                     *w as u32,
@@ -354,7 +276,15 @@ fn white_balance_then_tone_mapping_matches_the_cpu_and_reruns_are_identical() {
         let mut balanced = px.clone();
         eyelight_whitebalance::apply(&c.matrix_f32, &mut balanced);
         for op in ["reinhard", "agx"] {
-            let cpu = cpu_map(op, &params, PipelineOptions::default(), w, h, &balanced);
+            let cpu = cpu_map(
+                op,
+                &params,
+                PipelineOptions::default(),
+                w,
+                h,
+                &balanced,
+                None,
+            );
             let s = VisualSettings {
                 white_balance: Some(wb.clone()),
                 ..settings(op, &params, PipelineOptions::default())

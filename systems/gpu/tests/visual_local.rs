@@ -20,36 +20,12 @@
 //! Runs on the adapter the environment selects (lavapipe in CI); no adapter
 //! is a failure, not a skip.
 
-use eyelight_gpu::{map_image, GpuContext, VisualSettings, VisualSystem};
-use eyelight_hdr::{read_image, ReadOptions};
+use eyelight_gpu::{map_image, VisualSettings, VisualSystem};
 use eyelight_tonemap::reinhard::Key;
-use eyelight_tonemap::{
-    build, AdaptationLuminance, ColorOptions, Frame, Gamut, OperatorParams, Pipeline,
-    PipelineOptions,
-};
-use std::path::Path;
+use eyelight_tonemap::{ColorOptions, Gamut, OperatorParams, PipelineOptions};
 
-fn ctx() -> GpuContext {
-    GpuContext::new().unwrap_or_else(|e| panic!("{e}"))
-}
-
-/// A photograph point-sampled to at most `max` px on its larger side.
-fn photo(name: &str, max: usize) -> (usize, usize, Vec<[f32; 3]>) {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../assets/hdr")
-        .join(name);
-    let img = read_image(&p, &ReadOptions::default()).unwrap_or_else(|e| panic!("{e}"));
-    let (w, h) = (img.width as usize, img.height as usize);
-    let step = w.max(h).div_ceil(max);
-    let (sw, sh) = (w / step, h / step);
-    let mut out = Vec::with_capacity(sw * sh);
-    for y in 0..sh {
-        for x in 0..sw {
-            out.push(img.pixels[y * step * w + x * step]);
-        }
-    }
-    (sw, sh, out)
-}
+mod common;
+use common::*;
 
 /// Every class of hostile pixel, spread over a frame of `n` pixels, with
 /// smooth positive pixels between them.
@@ -74,26 +50,6 @@ fn hard(n: usize) -> Vec<[f32; 3]> {
             }
         })
         .collect()
-}
-
-/// PSNR (peak 1) and the largest absolute difference.
-fn error(cpu: &[[f32; 3]], gpu: &[[f32; 3]]) -> (f64, f64) {
-    let mut se = 0.0f64;
-    let mut max = 0.0f64;
-    for (a, b) in cpu.iter().zip(gpu) {
-        for c in 0..3 {
-            let d = (a[c] as f64 - b[c] as f64).abs();
-            se += d * d;
-            max = max.max(d);
-        }
-    }
-    let mse = se / (3 * cpu.len()) as f64;
-    let psnr = if mse == 0.0 {
-        f64::INFINITY
-    } else {
-        -10.0 * mse.log10()
-    };
-    (psnr, max)
 }
 
 const PSNR_MIN: f64 = 60.0;
@@ -152,31 +108,6 @@ fn operators() -> Vec<(String, &'static str, OperatorParams)> {
     v
 }
 
-fn cpu_map(
-    name: &str,
-    params: &OperatorParams,
-    options: PipelineOptions,
-    w: usize,
-    h: usize,
-    px: &[[f32; 3]],
-    adaptation: Option<AdaptationLuminance>,
-) -> Vec<[f32; 3]> {
-    let mut p = Pipeline::new(build(name, params).unwrap(), options);
-    let mut out = vec![[0.0; 3]; px.len()];
-    p.run(&Frame::new(w, h, px).unwrap(), adaptation, &mut out);
-    out
-}
-
-fn settings(name: &str, params: &OperatorParams, options: PipelineOptions) -> VisualSettings {
-    VisualSettings {
-        operator: name.into(),
-        params: params.clone(),
-        pipeline: options,
-        adaptation: None,
-        ..Default::default()
-    }
-}
-
 fn frames() -> Vec<(String, usize, usize, Vec<[f32; 3]>)> {
     let mut frames: Vec<(String, usize, usize, Vec<[f32; 3]>)> = Vec::new();
     for (name, max) in [
@@ -186,7 +117,7 @@ fn frames() -> Vec<(String, usize, usize, Vec<[f32; 3]>)> {
         // Under 100 px: σ_s = 2 % < 2 px, the exact bilateral filter.
         ("StillLife.exr", 90),
     ] {
-        let (w, h, px) = photo(name, max);
+        let (w, h, px) = photo_at_most(name, max);
         frames.push((format!("{name} {w}×{h}"), w, h, px));
     }
     frames.push(("hard 240×100".into(), 240, 100, hard(24_000)));
@@ -278,7 +209,7 @@ fn an_adapted_eye_gives_the_cpu_result_at_the_same_state() {
     // reinhard-local's scale) is exercised; the CPU maps the same frame at
     // the state the GPU system reports.
     let ctx = ctx();
-    let (w, h, px) = photo("Garden.exr", 160);
+    let (w, h, px) = photo_at_most("Garden.exr", 160);
     let bright: Vec<[f32; 3]> = px.iter().map(|p| p.map(|v| v * 2.0)).collect();
     for name in ["reinhard-local", "durand", "ledda"] {
         let params = OperatorParams::default();
@@ -337,7 +268,7 @@ fn an_adapted_eye_gives_the_cpu_result_at_the_same_state() {
 #[test]
 fn reruns_give_the_same_bits() {
     let ctx = ctx();
-    let (w, h, px) = photo("Desk.exr", 200);
+    let (w, h, px) = photo_at_most("Desk.exr", 200);
     let bits = |v: &[[f32; 3]]| v.iter().flatten().map(|x| x.to_bits()).collect::<Vec<_>>();
     for name in ["reinhard-local", "durand", "ledda"] {
         let s = settings(name, &OperatorParams::default(), PipelineOptions::default());

@@ -18,32 +18,11 @@
 //! is a failure, not a skip.
 
 use eyelight_gpu::visual::whitebalance::WhiteBalancePass;
-use eyelight_gpu::{GpuContext, VisualSettings, VisualSystem, WhiteBalanceSettings};
-use eyelight_hdr::{read_image, ReadOptions};
+use eyelight_gpu::{VisualSettings, VisualSystem, WhiteBalanceSettings};
 use eyelight_whitebalance::{estimate, Estimate, EstimateOptions, Estimator, ImageView, Scratch};
-use std::path::Path;
 
-fn ctx() -> GpuContext {
-    GpuContext::new().unwrap_or_else(|e| panic!("{e}"))
-}
-
-/// A photograph downscaled by taking every `step`-th pixel of every
-/// `step`-th row.
-fn photo(name: &str, step: usize) -> (usize, usize, Vec<[f32; 3]>) {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../assets/hdr")
-        .join(name);
-    let img = read_image(&p, &ReadOptions::default()).unwrap_or_else(|e| panic!("{e}"));
-    let (w, h) = (img.width as usize, img.height as usize);
-    let (sw, sh) = (w / step, h / step);
-    let mut out = Vec::with_capacity(sw * sh);
-    for y in 0..sh {
-        for x in 0..sw {
-            out.push(img.pixels[y * step * w + x * step]);
-        }
-    }
-    (sw, sh, out)
-}
+mod common;
+use common::*;
 
 /// A photograph with every class of hostile pixel sprinkled over it (one
 /// pixel in `every`; `f32::MAX` pixels only `with_max`: they dominate any
@@ -74,17 +53,6 @@ fn sprinkled(w: usize, h: usize, px: &[[f32; 3]], every: usize, with_max: bool) 
             }
         })
         .collect()
-}
-
-fn upload(ctx: &GpuContext, px: &[[f32; 3]]) -> wgpu::Buffer {
-    let buf = ctx.device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("test input"),
-        size: (px.len() * 12) as u64,
-        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
-    ctx.queue.write_buffer(&buf, 0, bytemuck::cast_slice(px));
-    buf
 }
 
 /// The angle between two RGB whites, degrees.
