@@ -206,3 +206,20 @@ impl GpuContext {
         }
     }
 }
+
+/// A buffer of `size` bytes for `usage`, not mapped at creation: the one
+/// descriptor every pass of this crate allocates its buffers with (once, at
+/// setup).
+pub(crate) fn new_buffer(
+    device: &wgpu::Device,
+    label: &str,
+    size: u64,
+    usage: wgpu::BufferUsages,
+) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size,
+        usage,
+        mapped_at_creation: false,
+    })
+}

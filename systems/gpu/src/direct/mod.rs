@@ -14,6 +14,7 @@
 //! [`DirectRenderer::hdr`] (the CPU image layout, ready for
 //! [`crate::LuminanceStatsPass`]-style passes) until read back.
 
+use crate::context::new_buffer;
 use crate::context::{GpuContext, GpuError};
 use crate::frame::{Camera, Light, LightKind, SceneData, NO_OBJECT, NO_SHADOW};
 use crate::light_views::{
@@ -456,14 +457,7 @@ impl DirectRenderer {
         ctx.checked(|| {
             use wgpu::BufferUsages as U;
             use wgpu::ShaderStages as S;
-            let buf = |label, size, usage| {
-                d.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some(label),
-                    size,
-                    usage,
-                    mapped_at_creation: false,
-                })
-            };
+            let buf = |label, size, usage| new_buffer(d, label, size, usage);
             let view = buf(
                 "view",
                 std::mem::size_of::<ViewUniform>() as u64,

@@ -20,6 +20,7 @@
 //! discretisation). `N` is even (the side faces split at `c = 0` on a texel boundary) and a
 //! multiple of 8 (each face's slice of the shared output buffer starts 256-byte aligned).
 
+use crate::context::new_buffer;
 use crate::context::{GpuContext, GpuError};
 use crate::direct::pipeline::{
     compute_pipeline, draw_scene, layouts, shader, storage_entry, texture_entry_dim, uniform_entry,
@@ -203,14 +204,7 @@ impl EyeCube {
                 dimension: Some(wgpu::TextureViewDimension::D2Array),
                 ..Default::default()
             });
-            let buf = |label, size, usage| {
-                d.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some(label),
-                    size,
-                    usage,
-                    mapped_at_creation: false,
-                })
-            };
+            let buf = |label, size, usage| new_buffer(d, label, size, usage);
             let views: Vec<wgpu::Buffer> = (0..6)
                 .map(|_| {
                     buf(

@@ -28,6 +28,7 @@
 //! a cell boundary); the sums differ from the CPU's f32 sums in texel order by the rounding
 //! of each term and the CPU's own accumulation error (`tests/inject.rs` states the bound).
 
+use crate::context::new_buffer;
 use crate::context::{GpuContext, GpuError};
 use crate::direct::pipeline::{compute_pipeline, layouts, shader, storage_entry, uniform_entry};
 use crate::lpv::LpvPropagationPass;
@@ -142,14 +143,7 @@ impl LpvInjectPass {
         ctx.checked(|| {
             use wgpu::BufferUsages as U;
             use wgpu::ShaderStages as S;
-            let buf = |label, size, usage| {
-                d.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some(label),
-                    size,
-                    usage,
-                    mapped_at_creation: false,
-                })
-            };
+            let buf = |label, size, usage| new_buffer(d, label, size, usage);
             let (layout, pipeline_layout) = layouts(
                 d,
                 "lpv inject",

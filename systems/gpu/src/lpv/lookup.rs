@@ -9,6 +9,7 @@
 //! (`tests/gi.rs` states the bound).
 
 use super::LpvPropagationPass;
+use crate::context::new_buffer;
 use crate::context::{GpuContext, GpuError};
 use crate::direct::pipeline::{
     buffer_group, compute_pipeline, layouts, shader, storage_entry, texture_entry, uniform_entry,
@@ -67,14 +68,7 @@ impl LpvLookupPass {
         ctx.checked(|| {
             use wgpu::BufferUsages as U;
             use wgpu::ShaderStages as S;
-            let buf = |label, size, usage| {
-                d.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some(label),
-                    size,
-                    usage,
-                    mapped_at_creation: false,
-                })
-            };
+            let buf = |label, size, usage| new_buffer(d, label, size, usage);
             let module = shader(d, "lpv/lookup.wgsl", LOOKUP_SHADER);
             let (points_layout, pl) = layouts(
                 d,

@@ -34,6 +34,7 @@ pub mod lookup;
 
 pub use lookup::{LpvLookupPass, LOOKUP_SHADER};
 
+use crate::context::new_buffer;
 use crate::context::{GpuContext, GpuError};
 use bytemuck::{Pod, Zeroable};
 use eyelight_lpv::propagate::{
@@ -195,14 +196,7 @@ impl LpvPropagationPass {
                 cache: None,
             });
             use wgpu::BufferUsages as U;
-            let buf = |label, size, usage| {
-                d.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some(label),
-                    size,
-                    usage,
-                    mapped_at_creation: false,
-                })
-            };
+            let buf = |label, size, usage| new_buffer(d, label, size, usage);
             let table = transfers();
             let transfer = buf(
                 "lpv transfers",

@@ -22,6 +22,7 @@
 //! VPLs of flux `π·L·A`: emissive surfaces light the scene indirectly where the camera sees
 //! them.
 
+use crate::context::new_buffer;
 use crate::context::{GpuContext, GpuError};
 use crate::direct::pipeline::{
     compute_pipeline, layouts, shader, storage_entry, texture_entry, texture_entry_dim,
@@ -264,14 +265,7 @@ impl RsmPass {
         ctx.checked(|| {
             use wgpu::BufferUsages as U;
             use wgpu::ShaderStages as S;
-            let buf = |label, size, usage| {
-                d.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some(label),
-                    size,
-                    usage,
-                    mapped_at_creation: false,
-                })
-            };
+            let buf = |label, size, usage| new_buffer(d, label, size, usage);
             let array = |label, format| {
                 d.create_texture(&wgpu::TextureDescriptor {
                     label: Some(label),

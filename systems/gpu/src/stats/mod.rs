@@ -25,6 +25,7 @@
 //! dispatches, one clear and a 96-byte read-back. Nothing is allocated after
 //! [`LuminanceStatsPass::new`].
 
+use crate::context::new_buffer;
 use crate::context::{GpuContext, GpuError};
 use bytemuck::{Pod, Zeroable};
 use eyelight_color::math::ln;
@@ -157,14 +158,7 @@ impl LuminanceStatsPass {
         let chunks = capacity.div_ceil(CHUNK);
         let d = &ctx.device;
         ctx.checked(|| {
-            let buf = |label, size, usage| {
-                d.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some(label),
-                    size,
-                    usage,
-                    mapped_at_creation: false,
-                })
-            };
+            let buf = |label, size, usage| new_buffer(d, label, size, usage);
             use wgpu::BufferUsages as U;
             let input = buf("stats input", input_bytes, U::STORAGE | U::COPY_DST);
             let params = buf(

@@ -37,6 +37,7 @@
 //! only uniforms and the operator table are written (and, for a local
 //! operator, its 32 bytes of min/max keys cleared).
 
+use crate::context::new_buffer;
 use crate::context::{GpuContext, GpuError};
 use crate::stats::{GpuLuminanceStats, LuminanceStatsPass};
 use crate::visual::local::LocalPass;
@@ -249,14 +250,7 @@ impl VisualSystem {
         let d = &gpu.device;
         let (input, display, size) = gpu.checked(|| {
             use wgpu::BufferUsages as U;
-            let buf = |label, size, usage| {
-                d.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some(label),
-                    size,
-                    usage,
-                    mapped_at_creation: false,
-                })
-            };
+            let buf = |label, size, usage| new_buffer(d, label, size, usage);
             let bytes = pixels as u64 * 12;
             (
                 buf("visual input", bytes, U::STORAGE | U::COPY_DST),

@@ -49,6 +49,7 @@
 //! [`ToneMapPass::new`] and [`GpuOperator::new`] (the table is sized for
 //! the whole f32 range once).
 
+use crate::context::new_buffer;
 use crate::context::{GpuContext, GpuError};
 use crate::stats::MAX_PIXELS;
 use bytemuck::{Pod, Zeroable};
@@ -389,14 +390,7 @@ impl ToneMapPass {
         let d = &ctx.device;
         ctx.checked(|| {
             use wgpu::BufferUsages as U;
-            let buf = |label, size, usage| {
-                d.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some(label),
-                    size,
-                    usage,
-                    mapped_at_creation: false,
-                })
-            };
+            let buf = |label, size, usage| new_buffer(d, label, size, usage);
             let prepare_params = buf(
                 "prepare params",
                 std::mem::size_of::<PrepareParams>() as u64,

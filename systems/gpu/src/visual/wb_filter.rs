@@ -21,6 +21,7 @@
 //! [`WbFilter::new`]; the kernel and renormalisation table (at most
 //! 67 KB) are rewritten when σ changes.
 
+use crate::context::new_buffer;
 use crate::context::{GpuContext, GpuError};
 use bytemuck::{Pod, Zeroable};
 use eyelight_image::filter::gaussian::{fir_radius, gaussian_kernel};
@@ -78,14 +79,7 @@ impl WbFilter {
         let d = &ctx.device;
         ctx.checked(|| {
             use wgpu::BufferUsages as U;
-            let buf = |label, size, usage| {
-                d.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some(label),
-                    size,
-                    usage,
-                    mapped_at_creation: false,
-                })
-            };
+            let buf = |label, size, usage| new_buffer(d, label, size, usage);
             let frame = capacity as u64 * 12;
             let module = d.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some("wb_filter.wgsl"),

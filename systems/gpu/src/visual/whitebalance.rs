@@ -48,6 +48,7 @@
 //! [`WhiteBalancePass::new`]; the read-backs go through staging buffers the
 //! pass keeps.
 
+use crate::context::new_buffer;
 use crate::context::{GpuContext, GpuError};
 use crate::stats::{CHUNK, MAX_PIXELS};
 use bytemuck::{Pod, Zeroable};
@@ -155,14 +156,7 @@ impl WhiteBalancePass {
         let d = &ctx.device;
         ctx.checked(|| {
             use wgpu::BufferUsages as U;
-            let buf = |label, size, usage| {
-                d.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some(label),
-                    size,
-                    usage,
-                    mapped_at_creation: false,
-                })
-            };
+            let buf = |label, size, usage| new_buffer(d, label, size, usage);
             let params = buf(
                 "wb params",
                 std::mem::size_of::<Params>() as u64,
