@@ -389,20 +389,10 @@ fn gpu_gives_the_cpu_frames_and_state_and_refuses_what_it_lacks() {
             );
         }
     }
-    // What the GPU lacks: one line, exit status 2, nothing written.
-    let dir = common::tmp("cli-sequence", "gpu-refused");
-    let refuse = |extra: &[&str]| {
-        let mut args = vec!["sequence", &warm, "--out", dir.to_str().unwrap(), "--gpu"];
-        args.extend(extra);
-        let e = common::eyelight(&args);
-        let msg = String::from_utf8_lossy(&e.stderr).into_owned();
-        assert_eq!(e.status.code(), Some(2), "{msg}");
-        assert_eq!(msg.lines().count(), 1, "{msg}");
-        assert!(!dir.exists());
-        msg
-    };
     // Every operator has GPU passes (systems/gpu/tests/visual.rs checks
-    // GPU_OPERATORS against OPERATORS), so no operator is refused by name.
+    // GPU_OPERATORS against OPERATORS), so no operator is refused by name;
+    // what the GPU path refuses is frames it cannot map.
+    let dir = common::tmp("cli-sequence", "gpu-refused");
     // Frames of two sizes: one error line naming the frame.
     let e = common::eyelight(&[
         "sequence",
