@@ -18,8 +18,8 @@ use eyelight_whitebalance::estimate::{
     DEFAULT_P, DEFAULT_PERCENTILE, DEFAULT_SIGMA_EDGE, DEFAULT_SIGMA_GREY_WORLD,
 };
 use eyelight_whitebalance::{
-    apply, correction, estimate, Degree, Estimate, EstimateOptions, Estimator, ImageView, Scratch,
-    Target, ESTIMATORS,
+    apply, check_downsample, correction, estimate, Degree, Estimate, EstimateOptions, Estimator,
+    ImageView, Scratch, Target, ESTIMATORS,
 };
 
 use super::tonemap::{has_extension, refuse};
@@ -50,6 +50,14 @@ pub const ESTIMATOR_OPTIONS: &[(&str, &[(&str, f64)])] = &[
         ],
     ),
     ("percentile", &[("white-patch", DEFAULT_PERCENTILE)]),
+    (
+        "downsample",
+        &[
+            ("general-grey-world", 1.0),
+            ("grey-edge", 1.0),
+            ("grey-edge-2", 1.0),
+        ],
+    ),
 ];
 
 /// The estimator × option × default table (Markdown), estimators in
@@ -113,6 +121,11 @@ pub struct BalanceArgs {
     /// Percentile of white-patch, %.
     #[arg(long, help_heading = "Estimator options")]
     pub percentile: Option<f64>,
+    /// Filter a frame of K×K box means instead of the full frame, K = 1, 2,
+    /// 4 or 8 (general-grey-world, grey-edge, grey-edge-2; σ is then in
+    /// downsampled pixels) [default: 1].
+    #[arg(long, value_name = "K", help_heading = "Estimator options")]
+    pub downsample: Option<u32>,
     /// Exclude pixels with a channel at or above this level: a number,
     /// `none`, or `auto` (1 − 0.5/255 for display-referred inputs, none for
     /// HDR) [default: auto; estimators only].
@@ -183,6 +196,7 @@ fn inapplicable(args: &BalanceArgs) -> Option<String> {
         ("p", args.p.is_some()),
         ("sigma", args.sigma.is_some()),
         ("percentile", args.percentile.is_some()),
+        ("downsample", args.downsample.is_some()),
         ("clip", args.clip.is_some()),
     ];
     let explicit = [
@@ -286,6 +300,13 @@ pub fn run(args: &BalanceArgs) -> anyhow::Result<ExitCode> {
         },
     };
 
+    let opts = EstimateOptions {
+        clip,
+        downsample: args.downsample.unwrap_or(1),
+    };
+    if let Err(e) = check_downsample(opts.downsample) {
+        anyhow::bail!("--downsample {}: {e}", opts.downsample);
+    }
     let mut gpu = match args.gpu {
         true => {
             let ctx = eyelight_gpu::GpuContext::new()?;
@@ -300,16 +321,11 @@ pub fn run(args: &BalanceArgs) -> anyhow::Result<ExitCode> {
         Some(e) => (e, "given".to_string()),
         None => {
             let e = match &mut gpu {
-                Some((ctx, still)) => still.estimate(ctx, &estimator, clip)?,
+                Some((ctx, still)) => still.estimate(ctx, &estimator, &opts)?,
                 None => {
                     let view =
                         ImageView::new(img.width as usize, img.height as usize, &img.pixels)?;
-                    estimate(
-                        &view,
-                        &estimator,
-                        &EstimateOptions { clip },
-                        &mut Scratch::default(),
-                    )?
+                    estimate(&view, &estimator, &opts, &mut Scratch::default())?
                 }
             };
             (

@@ -48,6 +48,17 @@ fn bench(c: &mut Criterion) {
             b.iter(|| estimate(&view, &e, &EstimateOptions::default(), &mut scratch).unwrap())
         });
     }
+    // Grey edge (σ = 1 in downsampled pixels) on the frame of k × k box means.
+    let edge = Estimator::from_name("grey-edge", None, None, None).unwrap();
+    let down = |k| EstimateOptions {
+        downsample: k,
+        ..EstimateOptions::default()
+    };
+    for k in [2, 4] {
+        g.bench_function(format!("cpu wb grey-edge downsample {k}"), |b| {
+            b.iter(|| estimate(&view, &edge, &down(k), &mut scratch).unwrap())
+        });
+    }
     let mut wb = WhiteBalancePass::new(&ctx, n).unwrap();
     let input = ctx.device.create_buffer(&wgpu::BufferDescriptor {
         label: None,
@@ -60,7 +71,21 @@ fn bench(c: &mut Criterion) {
     for e in Estimator::all_defaults() {
         g.bench_function(format!("gpu wb {}", e.name()), |b| {
             b.iter(|| {
-                wb.estimate(&ctx, &group, (W as u32, H as u32), &e, f32::INFINITY)
+                wb.estimate(
+                    &ctx,
+                    &group,
+                    (W as u32, H as u32),
+                    &e,
+                    &EstimateOptions::default(),
+                )
+                .unwrap()
+            })
+        });
+    }
+    for k in [2, 4] {
+        g.bench_function(format!("gpu wb grey-edge downsample {k}"), |b| {
+            b.iter(|| {
+                wb.estimate(&ctx, &group, (W as u32, H as u32), &edge, &down(k))
                     .unwrap()
             })
         });

@@ -125,16 +125,20 @@ fn white_balance_estimates_match_the_cpu() {
         for e in &estimators {
             for clip in [f32::INFINITY, 50.0] {
                 let view = ImageView::new(*w, *h, px).unwrap();
-                let cpu = estimate(&view, e, &EstimateOptions { clip }, &mut scratch).unwrap();
+                let opts = EstimateOptions {
+                    clip,
+                    downsample: 1,
+                };
+                let cpu = estimate(&view, e, &opts, &mut scratch).unwrap();
                 let size = (*w as u32, *h as u32);
-                let gpu = pass.estimate(&ctx, &group, size, e, clip).unwrap();
+                let gpu = pass.estimate(&ctx, &group, size, e, &opts).unwrap();
                 let tol = if matches!(e, Estimator::WhitePatch { .. }) {
                     1e-12
                 } else {
                     2e-5
                 };
                 compare_estimates(&format!("{name} {e:?} clip {clip}"), &cpu, &gpu, tol);
-                let again = pass.estimate(&ctx, &group, size, e, clip).unwrap();
+                let again = pass.estimate(&ctx, &group, size, e, &opts).unwrap();
                 assert_eq!(
                     gpu.rgb.map(f64::to_bits),
                     again.rgb.map(f64::to_bits),

@@ -11,8 +11,11 @@
 //!   CPU white RGB vectors (printed; at most 4e-6° on lavapipe), and RGB to
 //!   1e-5 relative;
 //! - reruns give identical bits;
+//! - all of it at the downsampling factors k = 1 (the full frame), 2 and 4
+//!   (`EstimateOptions::downsample`: the CPU's k × k box means, its rules
+//!   for excluded pixels and partial border blocks);
 //! - the visual system with a grey-edge white balance reports the pass's
-//!   estimate.
+//!   estimate, at k = 1 and 2.
 //!
 //! Runs on the adapter the environment selects (lavapipe in CI); no adapter
 //! is a failure, not a skip.
@@ -145,16 +148,19 @@ fn filtered_estimates_match_the_cpu_and_rerun_bit_identically() {
         let group = pass.bind(&ctx, &buf);
         let size = (*w as u32, *h as u32);
         for e in &ESTIMATORS {
-            for clip in [f32::INFINITY, 50.0] {
+            for (clip, downsample) in [(f32::INFINITY, 1), (50.0, 1), (f32::INFINITY, 2), (50.0, 4)]
+            {
                 let view = ImageView::new(*w, *h, px).unwrap();
-                let cpu = estimate(&view, e, &EstimateOptions { clip }, &mut scratch).unwrap();
-                let gpu = pass.estimate(&ctx, &group, size, e, clip).unwrap();
-                compare(&format!("{name} {e:?} clip {clip}"), &cpu, &gpu);
-                let again = pass.estimate(&ctx, &group, size, e, clip).unwrap();
+                let opts = EstimateOptions { clip, downsample };
+                let cpu = estimate(&view, e, &opts, &mut scratch).unwrap();
+                let gpu = pass.estimate(&ctx, &group, size, e, &opts).unwrap();
+                let what = format!("{name} {e:?} clip {clip} k {downsample}");
+                compare(&what, &cpu, &gpu);
+                let again = pass.estimate(&ctx, &group, size, e, &opts).unwrap();
                 assert_eq!(
                     (gpu.rgb.map(f64::to_bits), gpu.used),
                     (again.rgb.map(f64::to_bits), again.used),
-                    "{name} {e:?}: rerun"
+                    "{what}: rerun"
                 );
             }
         }
@@ -166,28 +172,38 @@ fn the_visual_system_runs_a_filtered_white_balance() {
     let ctx = ctx();
     let (w, h, px) = photo("Garden.exr", 4);
     let est = Estimator::GreyEdge2 { p: 6.0, sigma: 1.0 };
-    let settings = VisualSettings {
-        white_balance: Some(WhiteBalanceSettings {
-            estimator: est,
-            temporal: None,
+    let mut seen = Vec::new();
+    for downsample in [1, 2] {
+        let settings = VisualSettings {
+            white_balance: Some(WhiteBalanceSettings {
+                estimator: est,
+                downsample,
+                temporal: None,
+                ..Default::default()
+            }),
             ..Default::default()
-        }),
-        ..Default::default()
-    };
-    let mut v = VisualSystem::new(&ctx.device, &ctx.queue, w as u32, h as u32, settings).unwrap();
-    v.upload(&px).unwrap();
-    let got = v
-        .frame(0.0, None)
-        .unwrap()
-        .estimate
-        .expect("white balance on");
-    let view = ImageView::new(w, h, &px).unwrap();
-    let cpu = estimate(
-        &view,
-        &est,
-        &EstimateOptions::default(),
-        &mut Scratch::default(),
-    )
-    .unwrap();
-    compare("visual system grey-edge-2", &cpu, &got);
+        };
+        let mut v =
+            VisualSystem::new(&ctx.device, &ctx.queue, w as u32, h as u32, settings).unwrap();
+        v.upload(&px).unwrap();
+        let got = v
+            .frame(0.0, None)
+            .unwrap()
+            .estimate
+            .expect("white balance on");
+        let view = ImageView::new(w, h, &px).unwrap();
+        let opts = EstimateOptions {
+            downsample,
+            ..EstimateOptions::default()
+        };
+        let cpu = estimate(&view, &est, &opts, &mut Scratch::default()).unwrap();
+        compare(
+            &format!("visual system grey-edge-2 k {downsample}"),
+            &cpu,
+            &got,
+        );
+        seen.push(got.total);
+    }
+    // The setting reaches the pass: k = 2 filters a quarter of the pixels.
+    assert_eq!(seen[1], ((w.div_ceil(2)) * (h.div_ceil(2))) as u64);
 }

@@ -31,6 +31,30 @@
 //! its neighbours' values; negative channels (noise around black,
 //! out-of-gamut colours) are clamped to 0 for the filter and exclude only
 //! their own pixel — dilating them would discard every dark, noisy region.
+//!
+//! Downsampling ([`EstimateOptions::downsample`] `= k`, default 1: the full
+//! frame): the filtered estimators may run on a `⌈W/k⌉ × ⌈H/k⌉` frame of
+//! `k × k` box means, made before the filter stage (σ is then in
+//! downsampled pixels: σ = 1 at k = 2 spans two frame pixels). Rules, in
+//! this fixed order per block (row-major over its pixels):
+//!
+//! - a block holding any hard-excluded pixel (NaN, infinite, saturated,
+//!   masked) is hard-excluded (value 0, dilated as above): such a pixel's
+//!   value is unknown or not lit by the scene's light, and at k = 1 it
+//!   already discards its neighbours within the filter's reach, so a mean
+//!   of the block's other pixels would keep exactly the values the full
+//!   frame rule throws away;
+//! - otherwise the value is `Σ_i max(v_i, 0)·(1/n)` over the block's `n`
+//!   pixels inside the frame, summed in f32 (each term is scaled first, so
+//!   no sum of finite values overflows; for the `k × k` interior blocks
+//!   `1/n` is a power of two, exact); a block with a negative channel
+//!   anywhere excludes itself only, as a negative pixel does at k = 1;
+//! - partial blocks at the right and bottom border average the pixels they
+//!   hold (`n = kx·ky < k²`), so every frame pixel is read once.
+//!
+//! [`Estimate::used`] and [`Estimate::total`] then count downsampled
+//! pixels. The unfiltered estimators (`n = 0, σ = 0`: sums over every
+//! pixel, which a box mean would only approximate) ignore `k`.
 
 use eyelight_color::luminance::REC709_LUMINANCE;
 use eyelight_color::{white, Primaries, Vec3, Xy};
@@ -203,6 +227,9 @@ impl Estimator {
     }
 }
 
+/// Accepted downsampling factors of the filtered estimators.
+pub const DOWNSAMPLE_FACTORS: [u32; 4] = [1, 2, 4, 8];
+
 /// Options shared by every estimator.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EstimateOptions {
@@ -210,14 +237,51 @@ pub struct EstimateOptions {
     /// Default `+∞` (nothing is clipped: scene-linear HDR has no fixed
     /// white); use just below 1 for display-referred images.
     pub clip: f32,
+    /// Downsampling factor `k` of the filtered estimators (one of
+    /// [`DOWNSAMPLE_FACTORS`]; default 1, the full frame): `k × k` box
+    /// means before the filter stage, by the rules of the module doc.
+    /// Ignored by the unfiltered estimators.
+    pub downsample: u32,
 }
 
 impl Default for EstimateOptions {
     fn default() -> Self {
         EstimateOptions {
             clip: f32::INFINITY,
+            downsample: 1,
         }
     }
+}
+
+impl EstimateOptions {
+    /// Check `clip ∈ (0, ∞]` and `downsample ∈` [`DOWNSAMPLE_FACTORS`].
+    pub fn validate(&self) -> Result<(), WbError> {
+        if self.clip.is_nan() || self.clip <= 0.0 {
+            return Err(WbError::Parameter("clip", self.clip as f64, "(0, ∞]"));
+        }
+        check_downsample(self.downsample)
+    }
+}
+
+/// Check a downsampling factor: one of [`DOWNSAMPLE_FACTORS`].
+pub fn check_downsample(k: u32) -> Result<(), WbError> {
+    if DOWNSAMPLE_FACTORS.contains(&k) {
+        Ok(())
+    } else {
+        Err(WbError::Parameter("downsample", k as f64, "1, 2, 4 or 8"))
+    }
+}
+
+/// The `1/n` weights of a block of the `k`-downsampled `width × height`
+/// frame, indexed by `[right partial][bottom partial]`: `1/k²` inside,
+/// `1/(kx·k)`, `1/(k·ky)`, `1/(kx·ky)` for the partial blocks at the right
+/// and bottom border (`kx = width − k·⌊(width−1)/k⌋`, `ky` likewise). One
+/// f32 division each, so the GPU mirror uploads the same bits.
+pub fn block_weights(width: usize, height: usize, k: usize) -> [[f32; 2]; 2] {
+    let kx = width - k * ((width.max(1) - 1) / k);
+    let ky = height - k * ((height.max(1) - 1) / k);
+    let w = |a: usize, b: usize| 1.0f32 / (a * b) as f32;
+    [[w(k, k), w(k, ky)], [w(kx, k), w(kx, ky)]]
 }
 
 /// An image to estimate from: `width × height` linear working-space pixels,
@@ -269,6 +333,7 @@ impl<'a> ImageView<'a> {
 pub struct Scratch {
     clean: Vec<[f32; 3]>,
     tmp: Vec<[f32; 3]>,
+    negative: Vec<u8>,
     blurred: Vec<[f32; 3]>,
     mask: Vec<u8>,
     mask_tmp: Vec<u8>,
@@ -373,9 +438,7 @@ pub fn estimate(
     scratch: &mut Scratch,
 ) -> Result<Estimate, WbError> {
     estimator.validate()?;
-    if opts.clip.is_nan() || opts.clip <= 0.0 {
-        return Err(WbError::Parameter("clip", opts.clip as f64, "(0, ∞]"));
-    }
+    opts.validate()?;
     let (n, norm, sigma) = estimator.framework();
     let total = image.pixels.len() as u64;
     let reduce = |values: &[[f32; 3]], usable: Usable| match norm {
@@ -393,31 +456,65 @@ pub fn estimate(
     let Scratch {
         clean,
         tmp,
+        negative,
         blurred,
         mask,
         mask_tmp,
         gauss,
     } = scratch;
-    let w = image.width;
-    let n_px = image.pixels.len();
+    let k = opts.downsample as usize;
+    let (w, h) = (image.width.div_ceil(k), image.height.div_ceil(k));
+    let n_px = w * h;
+    let total = n_px as u64;
     clean.resize(n_px, [0.0; 3]);
     mask.resize(n_px, 0);
+    negative.resize(n_px, 0);
     // Hard exclusions (NaN, ±Inf, saturated, masked) are zeroed and later
     // dilated; negative channels (noise around black, out-of-gamut colour)
     // are clamped to 0 for the filter and exclude only their own pixel.
     let hard = |i: usize, p: [f32; 3]| {
         !p.iter().all(|&c| c < opts.clip && c.is_finite()) || image.exclude.is_some_and(|m| m[i])
     };
+    let weights = block_weights(image.width, image.height, k);
+    let iw = image.width;
+    // One block (one pixel at k = 1) per output, rows in parallel; each
+    // value one fixed sequence of f32 operations.
     clean
-        .par_chunks_mut(CHUNK)
-        .zip(mask.par_chunks_mut(CHUNK))
-        .zip(image.pixels.par_chunks(CHUNK))
+        .par_chunks_mut(w.max(1))
+        .zip(mask.par_chunks_mut(w.max(1)))
+        .zip(negative.par_chunks_mut(w.max(1)))
         .enumerate()
-        .for_each(|(k, ((c, m), px))| {
-            for (i, (&p, (ci, mi))) in px.iter().zip(c.iter_mut().zip(m.iter_mut())).enumerate() {
-                let bad = hard(k * CHUNK + i, p);
-                *ci = if bad { [0.0; 3] } else { p.map(|v| v.max(0.0)) };
-                *mi = u8::from(bad);
+        .for_each(|(by, ((c, m), neg))| {
+            let y0 = by * k;
+            let y1 = (y0 + k).min(image.height);
+            for bx in 0..w {
+                let x0 = bx * k;
+                let x1 = (x0 + k).min(iw);
+                if k == 1 {
+                    let i = y0 * iw + x0;
+                    let p = image.pixels[i];
+                    let bad = hard(i, p);
+                    c[bx] = if bad { [0.0; 3] } else { p.map(|v| v.max(0.0)) };
+                    m[bx] = u8::from(bad);
+                    neg[bx] = u8::from(p.iter().any(|&v| v < 0.0));
+                    continue;
+                }
+                let r = weights[usize::from(x1 - x0 < k)][usize::from(y1 - y0 < k)];
+                let (mut acc, mut bad, mut below) = ([0.0f32; 3], false, false);
+                for y in y0..y1 {
+                    for x in x0..x1 {
+                        let i = y * iw + x;
+                        let p = image.pixels[i];
+                        bad |= hard(i, p);
+                        below |= p.iter().any(|&v| v < 0.0);
+                        for (a, v) in acc.iter_mut().zip(p) {
+                            *a += v.max(0.0) * r;
+                        }
+                    }
+                }
+                c[bx] = if bad { [0.0; 3] } else { acc };
+                m[bx] = u8::from(bad);
+                neg[bx] = u8::from(below);
             }
         });
     let radius = fir_radius(sigma as f32);
@@ -428,17 +525,15 @@ pub fn estimate(
     let border = if n > 0 { radius + 1 } else { 0 };
     filter::dilate(mask, w, reach, border, mask_tmp);
     mask.par_chunks_mut(CHUNK)
-        .zip(image.pixels.par_chunks(CHUNK))
-        .for_each(|(m, px)| {
-            for (mi, p) in m.iter_mut().zip(px) {
-                if p.iter().any(|&c| c < 0.0) {
-                    *mi = 1;
-                }
+        .zip(negative.par_chunks(CHUNK))
+        .for_each(|(m, neg)| {
+            for (mi, &ng) in m.iter_mut().zip(neg) {
+                *mi |= ng;
             }
         });
     let values: &[[f32; 3]] = if sigma > 0.0 {
         blurred.resize(n_px, [0.0; 3]);
-        gauss.blur_rgb_fir(clean, w, image.height, sigma as f32, blurred);
+        gauss.blur_rgb_fir(clean, w, h, sigma as f32, blurred);
         &blurred[..]
     } else {
         clean

@@ -54,7 +54,8 @@ pub mod temporal;
 
 pub use correction::{apply, apply_into, correction, Correction, Degree, Target};
 pub use estimate::{
-    estimate, Estimate, EstimateOptions, Estimator, ImageView, Scratch, ESTIMATORS,
+    block_weights, check_downsample, estimate, Estimate, EstimateOptions, Estimator, ImageView,
+    Scratch, DOWNSAMPLE_FACTORS, ESTIMATORS,
 };
 pub use temporal::{TemporalParams, WhiteBalanceState};
 

@@ -47,7 +47,16 @@ fn run(px: &[[f32; 3]], est: &Estimator, mask: Option<&[bool]>, clip: f32) -> Es
     if let Some(m) = mask {
         v = v.with_exclusion(m).unwrap();
     }
-    estimate(&v, est, &EstimateOptions { clip }, &mut Scratch::default()).unwrap()
+    estimate(
+        &v,
+        est,
+        &EstimateOptions {
+            clip,
+            downsample: 1,
+        },
+        &mut Scratch::default(),
+    )
+    .unwrap()
 }
 
 const LIGHT: [f32; 3] = [1.0, 0.62, 0.31]; // a warm, 3000 K-like light

@@ -15,7 +15,7 @@ use crate::stats::LuminanceStatsPass;
 use crate::visual::tonemap::ToneMapPass;
 use crate::visual::whitebalance::WhiteBalancePass;
 use eyelight_color::Mat3f;
-use eyelight_whitebalance::{Estimate, Estimator};
+use eyelight_whitebalance::{Estimate, EstimateOptions, Estimator};
 
 /// A still image on the device with the passes that balance it.
 pub struct StillBalance {
@@ -77,10 +77,10 @@ impl StillBalance {
         &mut self,
         gpu: &GpuContext,
         estimator: &Estimator,
-        clip: f32,
+        opts: &EstimateOptions,
     ) -> Result<Estimate, GpuError> {
         let size = (self.width, self.height);
-        self.wb.estimate(gpu, &self.wb_group, size, estimator, clip)
+        self.wb.estimate(gpu, &self.wb_group, size, estimator, opts)
     }
 
     /// The image's log-average luminance `exp(mean(ln(δ + Y)))`, cd/m² if

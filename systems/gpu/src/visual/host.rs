@@ -67,6 +67,10 @@ pub struct WhiteBalanceSettings {
     pub estimator: Estimator,
     /// Channels `≥ clip` are excluded (saturated); default `f32::INFINITY`.
     pub clip: f32,
+    /// Downsampling factor of the filtered estimators (1, 2, 4 or 8; the
+    /// `k × k` box means of `eyelight_whitebalance::EstimateOptions::
+    /// downsample`); default 1, the full frame. Ignored by the others.
+    pub downsample: u32,
     /// The white the estimate is adapted to; default D65.
     pub target: Target,
     /// The chromatic adaptation transform; default CAT16, complete.
@@ -80,6 +84,7 @@ impl Default for WhiteBalanceSettings {
         WhiteBalanceSettings {
             estimator: Estimator::default(),
             clip: f32::INFINITY,
+            downsample: 1,
             target: Target::D65,
             cat: ChromaticAdaptation::default(),
             temporal: Some(TemporalParams::default()),
@@ -233,6 +238,8 @@ impl VisualSystem {
             }
             wb.estimator
                 .validate()
+                .map_err(|e| unsupported(format!("white balance: {e}")))?;
+            eyelight_whitebalance::check_downsample(wb.downsample)
                 .map_err(|e| unsupported(format!("white balance: {e}")))?;
             wb.target
                 .xyz()
@@ -523,9 +530,13 @@ impl VisualSystem {
             None => (None, None, Correction::identity(None)),
             Some(wb) => {
                 let size = (self.width, self.height);
-                let e =
-                    self.wb
-                        .estimate(&self.gpu, &self.wb_group, size, &wb.estimator, wb.clip)?;
+                let opts = eyelight_whitebalance::EstimateOptions {
+                    clip: wb.clip,
+                    downsample: wb.downsample,
+                };
+                let e = self
+                    .wb
+                    .estimate(&self.gpu, &self.wb_group, size, &wb.estimator, &opts)?;
                 let target_xyz = wb
                     .target
                     .xyz()

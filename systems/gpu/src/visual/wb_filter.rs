@@ -13,8 +13,15 @@
 //! [`WhiteBalancePass`](super::WhiteBalancePass) reduces as it reduces
 //! raw pixels (usable = finite).
 //!
-//! Full resolution, as the CPU: no downsampling (the estimate would no
-//! longer be the specification's, and σ would mean other pixels).
+//! Downsampling (`EstimateOptions::downsample = k > 1`): a `downsample`
+//! stage replaces `clean` and writes the `⌈W/k⌉ × ⌈H/k⌉` frame of box
+//! means and its mask into the same buffers (it is never larger than the
+//! frame), by the CPU's rules: a block with a hard-excluded pixel is hard
+//! (0), otherwise `Σ max(v, 0)·(1/n)` over its pixels in row-major order in
+//! f32, with the CPU's `1/n` weights
+//! (`eyelight_whitebalance::block_weights`, uploaded); a negative channel
+//! marks the block alone. The later stages then run on the small frame
+//! (σ in its pixels). Nothing is allocated per frame.
 //!
 //! Device memory: two frames of `3·capacity` f32 and two masks of
 //! `capacity` u32 (66 MB at 1920×1080), made once by
@@ -47,7 +54,13 @@ struct FilterParams {
     reach: u32,
     border: u32,
     clip: f32,
-    _pad: u32,
+    /// Downsampling factor and the input frame's size (k = 1: the same).
+    factor: u32,
+    src_width: u32,
+    src_height: u32,
+    _pad: [u32; 2],
+    /// `1/n` of the blocks: inside, bottom, right, corner.
+    weights: [f32; 4],
 }
 
 /// Buffers and pipelines of the filter stage.
@@ -61,6 +74,7 @@ pub(crate) struct WbFilter {
     mask: wgpu::Buffer,
     mask_tmp: wgpu::Buffer,
     clean: wgpu::ComputePipeline,
+    downsample: wgpu::ComputePipeline,
     dilate_rows: wgpu::ComputePipeline,
     dilate_cols: wgpu::ComputePipeline,
     blur_rows: wgpu::ComputePipeline,
@@ -116,6 +130,7 @@ impl WbFilter {
                 mask: buf("wb filter mask", capacity as u64 * 4, U::STORAGE),
                 mask_tmp: buf("wb filter mask tmp", capacity as u64 * 4, U::STORAGE),
                 clean: pipeline("clean"),
+                downsample: pipeline("downsample"),
                 dilate_rows: pipeline("dilate_rows"),
                 dilate_cols: pipeline("dilate_cols"),
                 blur_rows: pipeline("blur_rows"),
@@ -177,7 +192,9 @@ impl WbFilter {
     /// Records the filter stage of a `width × height` frame for derivative
     /// order `n` (0, 1, 2), Gaussian σ pixels and saturation level `clip`
     /// into `enc`, from the input `group` was made for ([`WbFilter::bind`])
-    /// into [`WbFilter::output`].
+    /// into [`WbFilter::output`], on the frame of `k × k` box means
+    /// (`⌈width/k⌉ × ⌈height/k⌉` values; `k` checked by the caller).
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn encode(
         &mut self,
         ctx: &GpuContext,
@@ -186,7 +203,15 @@ impl WbFilter {
         (width, height): (u32, u32),
         (n, sigma): (u8, f64),
         clip: f32,
+        k: u32,
     ) -> Result<(), GpuError> {
+        let (src_width, src_height) = (width, height);
+        let (width, height) = (width.div_ceil(k), height.div_ceil(k));
+        let w = eyelight_whitebalance::block_weights(
+            src_width as usize,
+            src_height as usize,
+            k as usize,
+        );
         let radius = fir_radius(sigma as f32);
         if radius > MAX_RADIUS {
             return Err(GpuError::Unsupported(format!(
@@ -205,7 +230,11 @@ impl WbFilter {
             reach: radius as u32 + n as u32,
             border: if n > 0 { radius as u32 + 1 } else { 0 },
             clip,
-            _pad: 0,
+            factor: k,
+            src_width,
+            src_height,
+            _pad: [0; 2],
+            weights: [w[0][0], w[0][1], w[1][0], w[1][1]],
         };
         ctx.queue
             .write_buffer(&self.params, 0, bytemuck::bytes_of(&p));
@@ -216,7 +245,8 @@ impl WbFilter {
         });
         pass.set_bind_group(0, group, &[]);
         let stages = [
-            (&self.clean, true),
+            (&self.clean, k == 1),
+            (&self.downsample, k > 1),
             (&self.dilate_rows, true),
             (&self.dilate_cols, true),
             (&self.blur_rows, blur),

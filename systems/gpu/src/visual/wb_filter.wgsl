@@ -5,6 +5,12 @@
 // 1. `clean`: a pixel with a channel NaN, infinite or >= clip is "hard"
 //    (set to 0, bit 0 of the mask); negative channels are clamped to 0 and
 //    mark only their own pixel (bit 1).
+// 1'. `downsample` (instead of `clean` when factor k > 1): one output per
+//    k x k block of the input (partial blocks at the right and bottom
+//    border hold the pixels inside): hard if any pixel is hard (value 0),
+//    else sum over the block in row-major order of max(v, 0) * (1/n), with
+//    the CPU's 1/n (`weights`: inside, bottom, right, corner); bit 1 if any
+//    pixel has a negative channel. Everything after runs on this frame.
 // 2. `dilate_rows`, `dilate_cols`: the hard set dilated by a square of
 //    radius `reach` (Chebyshev distance), the outer `border` rows and
 //    columns excluded, then the negative pixels added:
@@ -35,7 +41,14 @@ struct Filter {
     reach: u32,
     border: u32,
     clip: f32,
+    // Downsampling factor and the input frame's size.
+    factor: u32,
+    src_width: u32,
+    src_height: u32,
     _pad: u32,
+    _pad2: u32,
+    // 1/n of the blocks: inside, bottom partial, right partial, corner.
+    weights: vec4<f32>,
 }
 
 @group(0) @binding(0) var<storage, read> rgb: array<f32>;
@@ -98,6 +111,47 @@ fn clean(@builtin(global_invocation_id) g: vec3<u32>) {
         set_a(i, vec3<f32>(0.0));
     } else {
         set_a(i, max(c, vec3<f32>(0.0)));
+    }
+    mask[i] = select(0u, 1u, hard) | select(0u, 2u, negative);
+}
+
+@compute @workgroup_size(16, 16)
+fn downsample(@builtin(global_invocation_id) g: vec3<u32>) {
+    if (g.x >= fp.width || g.y >= fp.height) {
+        return;
+    }
+    let k = fp.factor;
+    let x0 = g.x * k;
+    let y0 = g.y * k;
+    let x1 = min(x0 + k, fp.src_width);
+    let y1 = min(y0 + k, fp.src_height);
+    let right = x1 - x0 < k;
+    let bottom = y1 - y0 < k;
+    var r = fp.weights.x;
+    if (right && bottom) {
+        r = fp.weights.w;
+    } else if (right) {
+        r = fp.weights.z;
+    } else if (bottom) {
+        r = fp.weights.y;
+    }
+    var acc = vec3<f32>(0.0);
+    var hard = false;
+    var negative = false;
+    for (var y = y0; y < y1; y++) {
+        for (var x = x0; x < x1; x++) {
+            let c = load(y * fp.src_width + x);
+            hard = hard || !(finite(c.x) && finite(c.y) && finite(c.z)
+                && c.x < fp.clip && c.y < fp.clip && c.z < fp.clip);
+            negative = negative || c.x < 0.0 || c.y < 0.0 || c.z < 0.0;
+            acc = acc + max(c, vec3<f32>(0.0)) * r;
+        }
+    }
+    let i = g.y * fp.width + g.x;
+    if (hard) {
+        set_a(i, vec3<f32>(0.0));
+    } else {
+        set_a(i, acc);
     }
     mask[i] = select(0u, 1u, hard) | select(0u, 2u, negative);
 }

@@ -52,7 +52,7 @@ use crate::context::new_buffer;
 use crate::context::{GpuContext, GpuError};
 use crate::stats::{CHUNK, MAX_PIXELS};
 use bytemuck::{Pod, Zeroable};
-use eyelight_whitebalance::{Estimate, Estimator};
+use eyelight_whitebalance::{Estimate, EstimateOptions, Estimator};
 
 use super::wb_filter::WbFilter;
 use super::{word, Slot};
@@ -333,16 +333,21 @@ impl WhiteBalancePass {
     /// The estimate of the `width × height` frame (row-major, the first
     /// `width·height` pixels) of the buffer `group` was bound over
     /// ([`WhiteBalancePass::bind`]) by `estimator` (any of the [`supported`]
-    /// ones), excluding channels `≥ clip` (`f32::INFINITY`: none). Waits for
-    /// the device.
+    /// ones), excluding channels `≥ opts.clip` (`f32::INFINITY`: none), the
+    /// filtered ones on the frame of `opts.downsample`² box means (the CPU's
+    /// rules, [`super::wb_filter`]). Waits for the device.
     pub fn estimate(
         &mut self,
         ctx: &GpuContext,
         group: &wgpu::BindGroup,
         (width, height): (u32, u32),
         estimator: &Estimator,
-        clip: f32,
+        opts: &EstimateOptions,
     ) -> Result<Estimate, GpuError> {
+        let clip = opts.clip;
+        let k = opts.downsample;
+        eyelight_whitebalance::check_downsample(k)
+            .map_err(|e| GpuError::Unsupported(format!("white balance: {e}")))?;
         let pixels = width.checked_mul(height).unwrap_or(0);
         if pixels == 0 || pixels > self.capacity {
             return Err(GpuError::Unsupported(format!(
@@ -358,7 +363,7 @@ impl WhiteBalancePass {
                 "white balance: clip = {clip} is outside (0, ∞]"
             )));
         }
-        let total = pixels as u64;
+        let mut total = pixels as u64;
         let (rgb, used) = match *estimator {
             Estimator::GreyWorld => self.power_mean(ctx, group, pixels, 1.0, clip)?,
             Estimator::ShadesOfGrey { p } => self.power_mean(ctx, group, pixels, p, clip)?,
@@ -366,13 +371,16 @@ impl WhiteBalancePass {
                 self.percentile(ctx, group, pixels, percentile, clip)?
             }
             Estimator::GeneralGreyWorld { p, sigma } => {
-                self.filtered(ctx, group, (width, height), (0, sigma), p, clip)?
+                total = (width.div_ceil(k) * height.div_ceil(k)) as u64;
+                self.filtered(ctx, group, (width, height), (0, sigma), p, clip, k)?
             }
             Estimator::GreyEdge { p, sigma } => {
-                self.filtered(ctx, group, (width, height), (1, sigma), p, clip)?
+                total = (width.div_ceil(k) * height.div_ceil(k)) as u64;
+                self.filtered(ctx, group, (width, height), (1, sigma), p, clip, k)?
             }
             Estimator::GreyEdge2 { p, sigma } => {
-                self.filtered(ctx, group, (width, height), (2, sigma), p, clip)?
+                total = (width.div_ceil(k) * height.div_ceil(k)) as u64;
+                self.filtered(ctx, group, (width, height), (2, sigma), p, clip, k)?
             }
         };
         Ok(Estimate::from_rgb(rgb, used, total))
@@ -461,7 +469,8 @@ impl WhiteBalancePass {
     /// The filtered estimators: the filter stage of the input `group` was
     /// bound over, then the power mean of its output (usable = finite: the
     /// filter writes NaN at the excluded pixels; no clip, as the CPU's
-    /// `Usable::Mask`), in one submission.
+    /// `Usable::Mask`), in one submission; `factor`: the downsampling factor.
+    #[allow(clippy::too_many_arguments)]
     fn filtered(
         &mut self,
         ctx: &GpuContext,
@@ -470,6 +479,7 @@ impl WhiteBalancePass {
         (n, sigma): (u8, f64),
         p: f64,
         clip: f32,
+        factor: u32,
     ) -> Result<([f64; 3], u64), GpuError> {
         self.enable_filters(ctx)?;
         let Some(k) = self.inputs.iter().position(|i| &i.group == group) else {
@@ -477,14 +487,14 @@ impl WhiteBalancePass {
                 "white balance: a bind group this pass did not make".into(),
             ));
         };
-        let pixels = size.0 * size.1;
+        let pixels = size.0.div_ceil(factor) * size.1.div_ceil(factor);
         self.write_params(ctx, pixels, p, f32::INFINITY, [0; 3]);
         let mut enc = ctx
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
         let (filter, out_group) = self.filter.as_mut().expect("enabled above");
         let input = self.inputs[k].filter.as_ref().expect("bound when enabled");
-        filter.encode(ctx, &mut enc, input, size, (n, sigma), clip)?;
+        filter.encode(ctx, &mut enc, input, size, (n, sigma), clip, factor)?;
         let out_group = out_group.clone();
         let chunks = pixels.div_ceil(CHUNK);
         let bytes = self.dispatch_after(
