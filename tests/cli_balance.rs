@@ -250,6 +250,7 @@ fn every_estimator_option_changes_the_output_of_every_estimator_that_reads_it() 
             "p" => "2",
             "sigma" => "3",
             "percentile" => "90",
+            "downsample" => "2",
             f => panic!("no test value for --{f}"),
         };
         for (est, default) in *readers {
@@ -275,7 +276,36 @@ fn every_estimator_option_changes_the_output_of_every_estimator_that_reads_it() 
             pairs += 1;
         }
     }
-    assert_eq!(pairs, 8);
+    assert_eq!(pairs, 11);
+    // Downsampling grey edge by 4 changes its output again, and a factor
+    // outside 1, 2, 4, 8 is one error line naming the option.
+    let two = balanced(
+        &input,
+        "ge-2.exr",
+        &["--estimator", "grey-edge", "--downsample", "2"],
+    );
+    let four = balanced(
+        &input,
+        "ge-4.exr",
+        &["--estimator", "grey-edge", "--downsample", "4"],
+    );
+    assert_ne!(two, four);
+    let out = common::tmp("cli-balance", "ge-3.exr");
+    let o = common::eyelight(&[
+        "balance",
+        input.to_str().unwrap(),
+        out.to_str().unwrap(),
+        "--estimator",
+        "grey-edge",
+        "--downsample",
+        "3",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && !out.exists(), "{err}");
+    assert!(
+        err.lines().count() == 1 && err.contains("--downsample 3") && err.contains("1, 2, 4 or 8"),
+        "{err}"
+    );
 }
 
 /// Run `balance` expecting a refusal: exit status 2, one line, no output.
@@ -312,6 +342,10 @@ fn an_option_that_would_not_be_read_is_refused_and_nothing_is_written() {
         "error: --surround does not apply to --degree 1: only --degree auto reads it\n"
     );
     refused(&input, "n7.png", &["--half"]);
+    assert_eq!(
+        refused(&input, "n8.exr", &["--estimator", "grey-world", "--downsample", "2"]),
+        "error: --downsample does not apply to --estimator grey-world (it is read by: general-grey-world, grey-edge, grey-edge-2)\n"
+    );
     // Every (option, estimator that does not read it) pair.
     for (flag, readers) in eyelight::cli::balance::ESTIMATOR_OPTIONS {
         let names: Vec<&str> = readers.iter().map(|r| r.0).collect();
@@ -417,6 +451,8 @@ fn gpu_gives_the_cpu_output_for_every_estimator_and_option() {
         "3",
     ]);
     cases.push(vec!["--estimator", "general-grey-world", "--clip", "2"]);
+    cases.push(vec!["--estimator", "grey-edge", "--downsample", "2"]);
+    cases.push(vec!["--estimator", "grey-edge-2", "--downsample", "4"]);
     cases.push(vec!["--illuminant", "0.4,0.4", "--cat", "bradford"]);
     let mut k = 0;
     for input in [&photo, &scene] {

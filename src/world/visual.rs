@@ -43,8 +43,8 @@ use eyelight_hdr::{luminance_stats, LuminanceStats, StatsOptions};
 use eyelight_tonemap::pipeline::scotopic_log_average;
 use eyelight_tonemap::{build, Calibrate, Frame, OperatorParams, Pipeline, PipelineOptions};
 use eyelight_whitebalance::{
-    apply, estimate, Estimate, EstimateOptions, Estimator, ImageView, Scratch, TemporalParams,
-    WhiteBalanceState,
+    apply, check_downsample, estimate, Estimate, EstimateOptions, Estimator, ImageView, Scratch,
+    TemporalParams, WhiteBalanceState,
 };
 
 /// What one HDR frame measures: plain numbers for `stats.csv`, and the
@@ -83,7 +83,12 @@ enum Source {
     /// An image-space estimator on the frame's pixels (van de Weijer, Gevers
     /// & Gijsenij 2007), without the pixels of the renderer's emitter mask
     /// when `masked`.
-    Image { estimator: Estimator, masked: bool },
+    /// `downsample`: the factor of the filtered estimators' box means.
+    Image {
+        estimator: Estimator,
+        masked: bool,
+        downsample: u32,
+    },
     /// The irradiance at the eye from the LPV (Gruson, Ribardière & Cozot,
     /// Pacific Graphics 2013): [`crate::renderer::FrameIlluminants::eye_lpv`].
     EyeLpv,
@@ -111,7 +116,11 @@ pub fn measure(eye: &mut Eye, frame: &HdrFrame) -> Result<Measurement> {
             .with_context(|| format!("the renderer gave no {name} irradiance"))
     };
     let estimate = match &eye.source {
-        Some(Source::Image { estimator, masked }) => {
+        Some(Source::Image {
+            estimator,
+            masked,
+            downsample,
+        }) => {
             let mut view = ImageView::new(width as usize, height as usize, pixels)
                 .context("frame size does not match its pixels")?;
             if *masked {
@@ -131,7 +140,10 @@ pub fn measure(eye: &mut Eye, frame: &HdrFrame) -> Result<Measurement> {
                 estimate(
                     &view,
                     estimator,
-                    &EstimateOptions::default(),
+                    &EstimateOptions {
+                        downsample: *downsample,
+                        ..EstimateOptions::default()
+                    },
                     &mut eye.scratch,
                 )
                 .context("illuminant estimate")?,
@@ -233,8 +245,27 @@ impl Eye {
                 estimator: Estimator::from_name(name, None, None, None)
                     .with_context(|| format!("white-balance estimator '{name}'"))?,
                 masked: wb.mask_emitters,
+                downsample: wb.downsample,
             }),
         };
+        check_downsample(wb.downsample).context("white_balance.downsample")?;
+        let filtered = matches!(
+            source,
+            Some(Source::Image {
+                estimator: Estimator::GeneralGreyWorld { .. }
+                    | Estimator::GreyEdge { .. }
+                    | Estimator::GreyEdge2 { .. },
+                ..
+            })
+        );
+        if wb.downsample != 1 && !filtered {
+            anyhow::bail!(
+                "white_balance.downsample = {} does not apply to estimator {}: only \
+                 general-grey-world, grey-edge and grey-edge-2 read it",
+                wb.downsample,
+                wb.estimator.as_ref().map_or("none", |e| e.as_str())
+            );
+        }
         Ok(Eye {
             kind,
             adapter: None,

@@ -285,6 +285,12 @@ pub struct WhiteBalanceSettings {
     /// of the light on the scene); default `true`. The renderer-based
     /// estimators read no pixels and ignore it.
     pub mask_emitters: bool,
+    /// Downsampling factor of the filtered image-space estimators
+    /// (`general-grey-world`, `grey-edge`, `grey-edge-2`): they filter the
+    /// frame of `k × k` box means (`eyelight balance --downsample`); 1, 2,
+    /// 4 or 8, default 1 (the full frame). Any other estimator with a
+    /// factor other than 1 is refused when the world is built.
+    pub downsample: u32,
     /// The order of white balance and luminance measurement (one of
     /// [`WHITE_BALANCE_ORDERS`]); default `balance-then-tonemap`.
     pub order: OrderName,
@@ -295,6 +301,7 @@ impl Default for WhiteBalanceSettings {
         WhiteBalanceSettings {
             estimator: Some(EstimatorName::default()),
             mask_emitters: true,
+            downsample: 1,
             order: OrderName::default(),
         }
     }
