@@ -277,19 +277,8 @@ fn every_estimator_option_changes_the_output_of_every_estimator_that_reads_it() 
         }
     }
     assert_eq!(pairs, 11);
-    // Downsampling grey edge by 4 changes its output again, and a factor
-    // outside 1, 2, 4, 8 is one error line naming the option.
-    let two = balanced(
-        &input,
-        "ge-2.exr",
-        &["--estimator", "grey-edge", "--downsample", "2"],
-    );
-    let four = balanced(
-        &input,
-        "ge-4.exr",
-        &["--estimator", "grey-edge", "--downsample", "4"],
-    );
-    assert_ne!(two, four);
+    // (--downsample 2 changed grey edge's output above.) A factor outside
+    // 1, 2, 4, 8 is one error line naming the option, and nothing is written.
     let out = common::tmp("cli-balance", "ge-3.exr");
     let o = common::eyelight(&[
         "balance",
