@@ -15,6 +15,10 @@
 //! - A renderer that lacks requested evidence fails the tick with one line
 //!   naming the part (the flat renderer for `eye-lpv`).
 //! - Every estimator and order gives the same bits on a second run.
+//! - `white_balance.downsample` is read by the filtered estimators (a
+//!   grey-edge walkthrough at k = 2 runs and replays bit for bit); with any
+//!   other estimator, or a factor outside 1, 2, 4, 8, building the world
+//!   fails with one line naming it.
 
 use std::cell::RefCell;
 use std::path::{Path, PathBuf};
@@ -408,5 +412,39 @@ fn every_estimator_and_order_replays_bit_for_bit() {
                 assert_eq!(x.1, y.1, "{wb}");
             }
         }
+    }
+}
+
+#[test]
+fn downsample_is_read_by_the_filtered_estimators_only() {
+    let wb = "estimator: \"grey-edge\", downsample: 2";
+    let a = run(wb, 0.1, Box::new(Evidence::new([1.0, 0.6, 0.3])));
+    let b = run(wb, 0.1, Box::new(Evidence::new([1.0, 0.6, 0.3])));
+    for (x, y) in a.iter().zip(&b) {
+        assert_eq!(x.0.digests, y.0.digests);
+    }
+    for (wb, want) in [
+        (
+            "estimator: \"grey-world\", downsample: 2",
+            "white_balance.downsample = 2 does not apply to estimator grey-world",
+        ),
+        (
+            "estimator: \"eye-lpv\", downsample: 4",
+            "does not apply to estimator eye-lpv",
+        ),
+        (
+            "estimator: \"grey-edge\", downsample: 3",
+            "downsample = 3 is outside",
+        ),
+    ] {
+        let e = Walkthrough::new(
+            scenario(wb, 0.05),
+            scene(),
+            Box::new(Evidence::new([1.0; 3])),
+        )
+        .err()
+        .map(|e| format!("{e:#}"))
+        .unwrap_or_default();
+        assert!(e.contains(want) && !e.contains('\n'), "{wb}: {e}");
     }
 }

@@ -13,7 +13,11 @@
 //! goes through the CPU's filter stage first ([`super::wb_filter`]: exclusions,
 //! their dilation by the filter's reach, Gaussian FIR of σ pixels,
 //! central-difference gradient (`n = 1`) or Hessian norm (`n = 2`)), then
-//! the same power mean reads the filtered values.
+//! the same power mean reads the filtered values. With
+//! `EstimateOptions::downsample = k > 1` the filter stage runs on the CPU's
+//! frame of `k × k` box means (its rules for excluded pixels and partial
+//! border blocks; σ in downsampled pixels), and `used`/`total` count
+//! downsampled pixels, as on the CPU.
 //!
 //! What runs where, and the tolerance it implies:
 //!
@@ -38,8 +42,9 @@
 //!   pixel whose derivative squares to just about `f32::MAX` could overflow
 //!   on one side only (and drop out of the used count there). Tests:
 //!   chromaticity within 0.01° of the CPU's (the angle between the RGB
-//!   estimates; at most 4e-6° on lavapipe), used counts within 0.01 %
-//!   (equal on every test frame on lavapipe, ×1e20 bands included).
+//!   estimates; at most 4e-6° on lavapipe at k = 1, 2 and 4), used counts
+//!   within 0.01 % (equal on every test frame on lavapipe, ×1e20 bands
+//!   included).
 //!
 //! Reruns give the same bits (fixed-order trees, integer atomics). The
 //! filter stage's buffers (two frames of f32 RGB, two u32 masks) are made
