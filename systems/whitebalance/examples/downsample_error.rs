@@ -1,6 +1,7 @@
 //! The angular error of the downsampled filtered estimators against the
 //! full frame: for every committed photograph (`assets/hdr/*.exr`, the
-//! test charts Rec709.exr and XYZ.exr left out) and the three filtered
+//! test charts Rec709.exr and XYZ.exr left out, and any the reader does not
+//! decode) and the three filtered
 //! estimators at their defaults (σ in downsampled pixels), the angle
 //! between the white RGB of `EstimateOptions::downsample = k` and that of
 //! k = 1, for k = 2, 4, 8; prints the mean, median and maximum over the
@@ -32,8 +33,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // errors[estimator][k] over the photographs.
     let mut errors = vec![vec![Vec::new(); ks.len()]; filtered.len()];
     let mut scratch = Scratch::default();
+    let mut used = Vec::new();
     for name in &names {
-        let img = read_image(&dir.join(name), &ReadOptions::default())?;
+        // Photographs the reader does not decode (MtTamNorth.exr: 2×2
+        // subsampled chroma) are named and left out.
+        let img = match read_image(&dir.join(name), &ReadOptions::default()) {
+            Ok(img) => img,
+            Err(e) => {
+                eprintln!("{name}: left out ({e})");
+                continue;
+            }
+        };
+        used.push(name.as_str());
         let view = ImageView::new(img.width as usize, img.height as usize, &img.pixels)?;
         for (ei, est) in filtered.iter().enumerate() {
             let full = estimate(&view, est, &EstimateOptions::default(), &mut scratch)?;
@@ -50,8 +61,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     println!(
-        "Angular error against k = 1, degrees, over {} photographs of assets/hdr:\n",
-        names.len()
+        "Angular error against k = 1, degrees, over {} photographs of assets/hdr ({}):\n",
+        used.len(),
+        used.join(", ")
     );
     println!("| estimator | k | mean | median | max |\n|---|---|---|---|---|");
     for (ei, est) in filtered.iter().enumerate() {
