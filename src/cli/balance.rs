@@ -328,9 +328,13 @@ pub fn run(args: &BalanceArgs) -> anyhow::Result<ExitCode> {
                     estimate(&view, &estimator, &opts, &mut Scratch::default())?
                 }
             };
+            let down = match opts.downsample {
+                1 => String::new(),
+                k => format!(", on {k}×{k} box means"),
+            };
             (
                 e,
-                format!("{} ({})", estimator.name(), estimator.describe()),
+                format!("{} ({}{down})", estimator.name(), estimator.describe()),
             )
         }
     };

@@ -238,12 +238,13 @@ fn white_balance_settings_default_for_old_files_and_read_every_new_field() {
     let wb = &s.stages.white_balance;
     assert_eq!(wb.estimator.as_ref().unwrap().as_str(), "grey-world");
     assert!(wb.mask_emitters);
+    assert_eq!(wb.downsample, 1);
     assert_eq!(wb.order.as_str(), "balance-then-tonemap");
     assert!(!wb.order.is_integrated());
     // Every estimator name reads; the renderer-based ones say so.
     for name in ESTIMATORS {
         let text = format!(
-            "(scene: \"s.gltf\", duration: 2.0, stages: (white_balance: (estimator: \"{name}\", mask_emitters: false, order: \"integrated\")))"
+            "(scene: \"s.gltf\", duration: 2.0, stages: (white_balance: (estimator: \"{name}\", mask_emitters: false, downsample: 4, order: \"integrated\")))"
         );
         let s = parse(&text).unwrap();
         let wb = &s.stages.white_balance;
@@ -251,6 +252,7 @@ fn white_balance_settings_default_for_old_files_and_read_every_new_field() {
         assert_eq!(e.as_str(), *name);
         assert_eq!(e.is_render_based(), RENDER_ESTIMATORS.contains(name));
         assert!(!wb.mask_emitters);
+        assert_eq!(wb.downsample, 4);
         assert!(wb.order.is_integrated());
     }
     // A bad order, a bad switch and an unknown field: one line naming the

@@ -176,6 +176,7 @@ fn stages() -> impl Strategy<Value = Stages> {
             any::<bool>(),
             16u32..=1024,
         ),
+        prop::sample::select(vec![1u32, 2, 4, 8]),
     )
         .prop_map(
             |(
@@ -184,6 +185,7 @@ fn stages() -> impl Strategy<Value = Stages> {
                 (e, mask_emitters, order),
                 ev,
                 (gi, cascades, grid, iterations, occlusion, dampening, rsm_size),
+                downsample,
             )| {
                 Stages {
                     renderer: RendererSettings {
@@ -206,6 +208,7 @@ fn stages() -> impl Strategy<Value = Stages> {
                     white_balance: WhiteBalanceSettings {
                         estimator: e.map(|i| EstimatorName::new(ESTIMATORS[i]).unwrap()),
                         mask_emitters,
+                        downsample,
                         order: OrderName::new(WHITE_BALANCE_ORDERS[order]).unwrap(),
                     },
                 }

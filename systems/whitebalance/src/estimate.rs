@@ -349,9 +349,10 @@ pub struct Estimate {
     pub xyz: Vec3,
     /// CIE 1931 chromaticity of the white.
     pub xy: Xy,
-    /// Pixels that contributed.
+    /// Pixels that contributed (downsampled pixels when the filter ran on
+    /// a downsampled frame, [`EstimateOptions::downsample`]).
     pub used: u64,
-    /// Pixels in the image.
+    /// Pixels in the image (or in its downsampled frame, likewise).
     pub total: u64,
     /// `Some` when the image held no usable estimate: the white is then D65
     /// (the working white) and [`crate::correction::correction`] gives the
