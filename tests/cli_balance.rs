@@ -363,21 +363,9 @@ fn an_option_that_would_not_be_read_is_refused_and_nothing_is_written() {
 
 #[test]
 fn long_help_ends_with_the_readme_estimator_table() {
-    let table_after = |text: &str, start: &str| {
-        let mut t = String::new();
-        for l in text.lines().skip_while(|l| !l.contains(start)).skip(1) {
-            if l.starts_with('|') {
-                t += l;
-                t.push('\n');
-            } else if !t.is_empty() {
-                break;
-            }
-        }
-        t
-    };
     let help = common::eyelight(&["balance", "--help"]);
     let help = String::from_utf8_lossy(&help.stdout).into_owned();
-    let from_help = table_after(&help, "Estimator options and their defaults");
+    let from_help = common::table_after(&help, "Estimator options and their defaults");
     assert!(
         from_help.contains("| white-patch | `--percentile` | 99.5 |"),
         "{help}"
@@ -388,7 +376,10 @@ fn long_help_ends_with_the_readme_estimator_table() {
     );
     let readme =
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
-    assert_eq!(table_after(&readme, "<!-- balance-options -->"), from_help);
+    assert_eq!(
+        common::table_after(&readme, "<!-- balance-options -->"),
+        from_help
+    );
 }
 
 /// The largest difference of `a` and `b`, per pixel relative to the

@@ -377,27 +377,12 @@ fn the_old_prefixed_option_names_are_gone() {
     }
 }
 
-/// The Markdown table lines (`| ...`) of `text` after the line holding `start`.
-fn table_after(text: &str, start: &str) -> String {
-    let mut lines = text.lines().skip_while(|l| !l.contains(start)).skip(1);
-    let mut t = String::new();
-    for l in lines.by_ref() {
-        if l.starts_with('|') {
-            t += l;
-            t.push('\n');
-        } else if !t.is_empty() {
-            break;
-        }
-    }
-    t
-}
-
 #[test]
 fn long_help_ends_with_the_readme_table_and_short_help_is_one_line_per_option() {
     let help = common::eyelight(&["tonemap", "--help"]);
     assert!(help.status.success());
     let help = String::from_utf8_lossy(&help.stdout).into_owned();
-    let from_help = table_after(&help, "Operator options and their defaults");
+    let from_help = common::table_after(&help, "Operator options and their defaults");
     assert!(
         from_help.contains("| reinhard | `--key` | 0.18 |"),
         "{help}"
@@ -408,7 +393,10 @@ fn long_help_ends_with_the_readme_table_and_short_help_is_one_line_per_option() 
     );
     let readme =
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
-    assert_eq!(table_after(&readme, "<!-- tonemap-options -->"), from_help);
+    assert_eq!(
+        common::table_after(&readme, "<!-- tonemap-options -->"),
+        from_help
+    );
     let short = common::eyelight(&["tonemap", "-h"]);
     let short = String::from_utf8_lossy(&short.stdout).into_owned();
     assert!(

@@ -31,13 +31,30 @@ use eyelight::reference::reference_of;
 use eyelight::renderer::{FrameInputs, GpuRenderer, ObjectIndex, Renderer};
 use eyelight_reference::Options;
 use eyelight_scene::scenario::ObjectPose;
-use eyelight_scene::{load_gltf, LoadOptions};
+use eyelight_scene::{load_gltf, LoadOptions, Scene};
 
 const W: u32 = 96;
 const H: u32 = 64;
 
 fn luminance(p: &[f32; 3]) -> f64 {
     0.2126390059 * p[0] as f64 + 0.7151686788 * p[1] as f64 + 0.0721923154 * p[2] as f64
+}
+
+/// The GPU renderer's frame of `inputs` and the path tracer's direct term
+/// of the same frame (one sample at each pixel centre).
+fn gpu_and_reference_direct(
+    gpu: &mut GpuRenderer,
+    scene: &Scene,
+    inputs: &FrameInputs,
+) -> (Vec<[f32; 3]>, Vec<[f32; 3]>) {
+    let g = gpu.render(inputs).unwrap().pixels;
+    let options = Options {
+        jitter: false,
+        ..Options::default()
+    };
+    let mut r = reference_of(scene, inputs, W, H, options).unwrap();
+    r.add_samples(1);
+    (g, r.direct())
 }
 
 #[test]
@@ -61,20 +78,7 @@ fn the_reference_direct_term_matches_the_gpu_direct_light_on_every_scene() {
             illuminants: Default::default(),
         };
         let mut gpu = GpuRenderer::with_gi(&scene, W, H, None).unwrap();
-        let g = gpu.render(&inputs).unwrap().pixels;
-        let mut r = reference_of(
-            &scene,
-            &inputs,
-            W,
-            H,
-            Options {
-                jitter: false,
-                ..Options::default()
-            },
-        )
-        .unwrap();
-        r.add_samples(1);
-        let c = r.direct();
+        let (g, c) = gpu_and_reference_direct(&mut gpu, &scene, &inputs);
         let (mg, mc) = (
             g.iter().map(luminance).sum::<f64>() / g.len() as f64,
             c.iter().map(luminance).sum::<f64>() / c.len() as f64,
@@ -337,20 +341,7 @@ fn a_stand_in_glows_with_its_light_and_goes_dark_when_it_is_off() {
             cascades: Vec::new(),
             illuminants: Default::default(),
         };
-        let g = gpu.render(&inputs).unwrap().pixels;
-        let mut r = reference_of(
-            &scene,
-            &inputs,
-            W,
-            H,
-            Options {
-                jitter: false,
-                ..Options::default()
-            },
-        )
-        .unwrap();
-        r.add_samples(1);
-        let c = r.direct();
+        let (g, c) = gpu_and_reference_direct(&mut gpu, &scene, &inputs);
         for (name, frame) in [("GPU", &g), ("reference", &c)] {
             let top = brightest(frame);
             if factor > 0.0 {

@@ -76,3 +76,19 @@ pub fn refused(
     assert!(!out.exists(), "{args:?} wrote {}", out.display());
     msg
 }
+
+/// The markdown table (its `|` lines) that follows the first line of
+/// `text` containing `start`: how the CLI tests compare a `--help` table
+/// with README's.
+pub fn table_after(text: &str, start: &str) -> String {
+    let mut t = String::new();
+    for l in text.lines().skip_while(|l| !l.contains(start)).skip(1) {
+        if l.starts_with('|') {
+            t += l;
+            t.push('\n');
+        } else if !t.is_empty() {
+            break;
+        }
+    }
+    t
+}
