@@ -83,43 +83,26 @@ pub(crate) fn layout_for(
     })
 }
 
-/// A compute pipeline of `entry` in `module`.
+/// A compute pipeline of `entry` in `module`, labelled with its entry
+/// point ([`crate::direct::pipeline::compute_pipeline`]).
 pub(crate) fn compute_pipeline(
     d: &wgpu::Device,
     layout: &wgpu::PipelineLayout,
     module: &wgpu::ShaderModule,
     entry: &str,
 ) -> wgpu::ComputePipeline {
-    d.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-        label: Some(entry),
-        layout: Some(layout),
-        module,
-        entry_point: Some(entry),
-        compilation_options: Default::default(),
-        cache: None,
-    })
+    crate::direct::pipeline::compute_pipeline(d, entry, layout, module, entry)
 }
 
-/// A bind group of whole buffers at bindings `0..buffers.len()`.
+/// A bind group of whole buffers at bindings `0..buffers.len()`
+/// ([`crate::direct::pipeline::buffer_group`]).
 pub(crate) fn bind_buffers(
     d: &wgpu::Device,
     layout: &wgpu::BindGroupLayout,
     label: &str,
     buffers: &[&wgpu::Buffer],
 ) -> wgpu::BindGroup {
-    let entries: Vec<wgpu::BindGroupEntry> = buffers
-        .iter()
-        .enumerate()
-        .map(|(i, b)| wgpu::BindGroupEntry {
-            binding: i as u32,
-            resource: b.as_entire_binding(),
-        })
-        .collect();
-    d.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some(label),
-        layout,
-        entries: &entries,
-    })
+    crate::direct::pipeline::buffer_group(d, label, layout, buffers)
 }
 
 /// The little-endian u32 at word `i` of read-back bytes.
