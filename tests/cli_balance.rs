@@ -7,7 +7,7 @@
 //! be read (an option of another estimator, any estimator option with an
 //! explicit illuminant, `--surround` without `--degree auto`, `--half` for a
 //! PNG) is refused with exit status 2 and nothing written; `--help` ends
-//! with the same estimator × option × default table as README.md. `--gpu`
+//! with the same estimator × option × default table as docs/commands/balance.md. `--gpu`
 //! gives the CPU's output to within 1e-5 of each pixel's largest channel
 //! for every estimator and option, and the same printed estimate.
 
@@ -375,7 +375,7 @@ fn long_help_ends_with_the_readme_estimator_table() {
         "{help}"
     );
     let readme =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/commands/balance.md")).unwrap();
     assert_eq!(
         common::table_after(&readme, "<!-- balance-options -->"),
         from_help

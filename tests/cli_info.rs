@@ -3,8 +3,8 @@
 //! exits non-zero when any file failed, never panics, and stays inside a
 //! 3 GiB address space while doing so.
 //!
-//! Why: this is the command a user runs first on their files; README
-//! documents its JSON.
+//! Why: this is the command a user runs first on their files;
+//! docs/commands/info.md documents its JSON.
 
 mod common;
 

@@ -7,7 +7,7 @@
 //! was when its key was `--local-key`), an option the operator does not
 //! read is refused with one line naming the operators that do, exit status
 //! 2 and nothing written, and `--help` ends with the same operator × option
-//! × default table as README.md.
+//! × default table as docs/commands/tonemap.md.
 
 mod common;
 
@@ -255,7 +255,7 @@ fn every_option_changes_the_output_of_every_operator_that_reads_it() {
             pairs += 1;
         }
     }
-    // The 44 rows of README's operator table.
+    // The 44 rows of the operator table (docs/commands/tonemap.md).
     assert_eq!(pairs, 44, "(option, operator) pairs");
 }
 
@@ -392,7 +392,7 @@ fn long_help_ends_with_the_readme_table_and_short_help_is_one_line_per_option() 
         "{help}"
     );
     let readme =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/commands/tonemap.md")).unwrap();
     assert_eq!(
         common::table_after(&readme, "<!-- tonemap-options -->"),
         from_help

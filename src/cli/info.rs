@@ -143,7 +143,7 @@ pub fn to_text(file: &str, img: &HdrImage, s: &LuminanceStats) -> String {
     )
 }
 
-/// The JSON object of one file (schema in README.md).
+/// The JSON object of one file (schema in docs/commands/info.md).
 pub fn to_json(file: &str, img: &HdrImage, s: &LuminanceStats) -> serde_json::Value {
     let src = &img.source;
     let mut lum = serde_json::Map::new();

@@ -79,7 +79,7 @@ pub fn refused(
 
 /// The markdown table (its `|` lines) that follows the first line of
 /// `text` containing `start`: how the CLI tests compare a `--help` table
-/// with README's.
+/// with the command pages under docs/commands.
 pub fn table_after(text: &str, start: &str) -> String {
     let mut t = String::new();
     for l in text.lines().skip_while(|l| !l.contains(start)).skip(1) {
