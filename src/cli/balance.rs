@@ -289,6 +289,7 @@ pub fn run(args: &BalanceArgs) -> anyhow::Result<ExitCode> {
         max_pixels: args.max_pixels,
         ..ReadOptions::default()
     };
+    eyelight_hdr::check_output(&args.output)?;
     let mut img = read_image(&args.input, &opts)?;
     let shown = args.input.display();
     let clip = match args.clip.as_deref().unwrap_or("auto") {

@@ -55,6 +55,61 @@ pub enum Command {
     Scenes(scenes::ScenesArgs),
 }
 
+/// The line `eyelight` prints for an error that ends a command, without the
+/// `error: ` prefix: the error's context layers, outermost first, then its
+/// cause, joined by `": "` — each once.
+///
+/// The rule every error type of the workspace follows: **an error's message
+/// is whole** — it includes its cause's text — **and the error returns no
+/// `source()`** (thiserror: no field named `source`, no `#[source]`, no
+/// `#[from]` outside `#[error(transparent)]`). What a caller was doing is
+/// added with anyhow's `.context(...)`, a layer whose message says only
+/// that. This printer walks the chain once (what anyhow's `{:#}` does), and
+/// skips a layer whose text the line already ends with: a dependency's error
+/// that both shows and returns its cause (`image::ImageError::IoError`) is
+/// not printed twice. Line breaks inside a message become `"; "`, so the
+/// error is one line. `tests/cli_errors.rs` checks every command's bad
+/// inputs against this; docs/reliability.md lists what it covers.
+pub fn error_line(e: &anyhow::Error) -> String {
+    let mut line = String::new();
+    for layer in e.chain() {
+        let text = one_line(&layer.to_string());
+        if text.is_empty() || line.ends_with(&text) {
+            continue;
+        }
+        if !line.is_empty() {
+            line.push_str(": ");
+        }
+        line.push_str(&text);
+    }
+    line
+}
+
+/// A usage error of clap (an unknown option, a bad value, a missing
+/// argument) as one line, like every other error of `eyelight`: clap's
+/// message (`error: invalid value 'x' for '--op <OP>'`) with its possible
+/// values and tips on the same line; what follows (the usage, "For more
+/// information, try '--help'") is left out: `--help` gives it.
+pub fn usage_line(e: &clap::Error) -> String {
+    let text = e.to_string();
+    let kept: Vec<&str> = text
+        .lines()
+        .map(str::trim)
+        .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+        .filter(|l| !l.is_empty())
+        .collect();
+    kept.join(" ")
+}
+
+/// `s` on one line: trimmed, inner line breaks replaced by `"; "`.
+fn one_line(s: &str) -> String {
+    s.split(['\n', '\r'])
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
 /// Run a parsed command line; the exit code says whether every input worked.
 pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {

@@ -119,8 +119,7 @@ fn frame(args: &ReferenceArgs) -> anyhow::Result<(Scene, FrameInputs, String)> {
 fn write(path: &Path, w: u32, h: u32, pixels: Vec<[f32; 3]>) -> anyhow::Result<()> {
     let mut img = HdrImage::from_pixels(w, h, pixels);
     img.calibration = Calibration::Absolute;
-    write_image(path, &img, WriteOptions::default())
-        .with_context(|| format!("{}: cannot write", path.display()))
+    Ok(write_image(path, &img, WriteOptions::default())?)
 }
 
 pub fn run(args: &ReferenceArgs) -> anyhow::Result<ExitCode> {
@@ -138,6 +137,14 @@ pub fn run(args: &ReferenceArgs) -> anyhow::Result<ExitCode> {
         )));
     }
     let (scene, inputs, which) = frame(args)?;
+    // Every output's folder before the trace: a bad one costs nothing and no
+    // output is written when another would fail.
+    for out in [Some(&args.out), args.indirect.as_ref(), args.variance.as_ref()]
+        .into_iter()
+        .flatten()
+    {
+        eyelight_hdr::check_output(out)?;
+    }
     let (w, h) = args.size;
     let options = Options {
         bounces: match args.bounces {

@@ -219,6 +219,11 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
             bail!("--rsm-size {}: must be in 1..=1024", g.rsm.size);
         }
     }
+    // Every output's folder before the device: a bad one costs nothing and
+    // no output is written when another would fail.
+    for out in std::iter::once(&args.out).chain(&args.indirect) {
+        eyelight_hdr::check_output(out)?;
+    }
     let (w, h) = args.size;
     let t0 = Instant::now();
     let mut renderer = GpuRenderer::with_gi(&scene, w, h, gi)
@@ -236,16 +241,14 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     let took = t1.elapsed();
     let mut img = HdrImage::from_pixels(frame.width, frame.height, frame.pixels);
     img.calibration = Calibration::Absolute;
-    write_image(&args.out, &img, WriteOptions::default())
-        .with_context(|| format!("{}: cannot write", args.out.display()))?;
+    write_image(&args.out, &img, WriteOptions::default())?;
     if let Some(path) = &args.indirect {
         let pixels = renderer
             .read_indirect()?
             .context("the renderer has no indirect term")?;
         let mut ind = HdrImage::from_pixels(frame.width, frame.height, pixels);
         ind.calibration = Calibration::Absolute;
-        write_image(path, &ind, WriteOptions::default())
-            .with_context(|| format!("{}: cannot write", path.display()))?;
+        write_image(path, &ind, WriteOptions::default())?;
     }
     println!(
         "{}: {w}×{h}, {} triangles, {} lights ({} shadow layers, {} unshadowed; {} RSM layers, \

@@ -43,8 +43,7 @@ pub fn run(args: &ScenesArgs) -> anyhow::Result<ExitCode> {
                 Err(e) => stale.push(format!("{}: {e}", path.display())),
             }
         } else {
-            eyelight_hdr::write_atomic(&path, text.as_bytes())
-                .with_context(|| format!("{}: cannot write", path.display()))?;
+            eyelight_hdr::write_atomic(&path, text.as_bytes())?;
             println!(
                 "{}: {} triangles, {} lights, {} bytes",
                 path.display(),

@@ -518,6 +518,10 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<ExitCode> {
         (None, false) => default_configs(),
     };
     let (scene, frames) = frames(args)?;
+    // The output folder before the references and the device: a bad one is
+    // refused in a moment, not after the sweep.
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("{}: cannot create the folder", args.out.display()))?;
     let (w, h) = args.size;
     // The references, once per frame.
     let mut refs = Vec::new();
@@ -672,17 +676,13 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<ExitCode> {
         .iter()
         .map(|&i| summaries[i].config.clone())
         .collect();
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("{}: cannot create the folder", args.out.display()))?;
     let csv_path = args.out.join("sweep.csv");
-    eyelight_hdr::write_atomic(&csv_path, csv(&rows, &front).as_bytes())
-        .with_context(|| format!("{}: cannot write", csv_path.display()))?;
+    eyelight_hdr::write_atomic(&csv_path, csv(&rows, &front).as_bytes())?;
     let png_path = args.out.join("sweep.png");
     write_plot(&png_path, &args.input, &summaries, &front_idx, &refs)?;
     let md_path = args.out.join("sweep.md");
     let md = markdown(args, &frames, &refs, &summaries, &front_idx, &adapter);
-    eyelight_hdr::write_atomic(&md_path, md.as_bytes())
-        .with_context(|| format!("{}: cannot write", md_path.display()))?;
+    eyelight_hdr::write_atomic(&md_path, md.as_bytes())?;
     println!(
         "front: {}; wrote {}, {}, {}",
         front.join(", "),
@@ -782,8 +782,7 @@ fn write_plot(
         },
     ];
     let bytes = plot.render_with_marks(&marks).png()?;
-    eyelight_hdr::write_atomic(path, &bytes)
-        .with_context(|| format!("{}: cannot write", path.display()))?;
+    eyelight_hdr::write_atomic(path, &bytes)?;
     Ok(())
 }
 

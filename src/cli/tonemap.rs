@@ -139,6 +139,7 @@ pub fn run(args: &TonemapArgs) -> anyhow::Result<ExitCode> {
         max_pixels: args.max_pixels,
         ..ReadOptions::default()
     };
+    eyelight_hdr::check_output(&args.output)?;
     let img = read_image(&args.input, &opts)?;
     let options = PipelineOptions {
         scale: args.scale,

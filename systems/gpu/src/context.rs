@@ -24,11 +24,13 @@ pub enum GpuError {
     /// `WGPU_ADAPTER_NAME` matched none of the adapters found.
     #[error("WGPU_ADAPTER_NAME={wanted:?} matches none of the adapters found: {found}")]
     NoMatchingAdapter { wanted: String, found: String },
-    /// The adapter refused the device (features or limits it lacks).
-    #[error("the adapter {adapter:?} refused a device: {source}")]
+    /// The adapter refused the device (features or limits it lacks). The
+    /// message includes `error`'s text and returns no `source()` (a message
+    /// is whole; its cause is printed once).
+    #[error("the adapter {adapter:?} refused a device: {error}")]
     Device {
         adapter: String,
-        source: wgpu::RequestDeviceError,
+        error: wgpu::RequestDeviceError,
     },
     /// A request the pass cannot serve (size, parameter), with what it was.
     #[error("unsupported: {0}")]
@@ -123,9 +125,9 @@ impl GpuContext {
                 trace: wgpu::Trace::Off,
             })
             .await
-            .map_err(|source| GpuError::Device {
+            .map_err(|error| GpuError::Device {
                 adapter: info.name.clone(),
-                source,
+                error,
             })?;
         Ok(GpuContext {
             device,

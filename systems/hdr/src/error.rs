@@ -1,4 +1,7 @@
 //! Errors of image I/O: one line each, naming the file and the problem.
+//!
+//! A message is whole: it includes its cause's text, and the error returns
+//! no `source()`, so a printer walking the chain prints the cause once.
 
 use std::path::{Path, PathBuf};
 
@@ -37,11 +40,12 @@ pub enum Problem {
 /// An I/O or decoding failure of one file.
 #[derive(Debug, thiserror::Error)]
 pub enum HdrError {
-    #[error("{}: {source}", path.display())]
+    /// The OS refused the file; `error` is its reason, part of the message
+    /// (the message is whole: this error returns no `source()`).
+    #[error("{}: {error}", path.display())]
     Io {
         path: PathBuf,
-        #[source]
-        source: std::io::Error,
+        error: std::io::Error,
     },
     #[error("{}: {problem}", path.display())]
     Decode { path: PathBuf, problem: Problem },
@@ -50,10 +54,10 @@ pub enum HdrError {
 }
 
 impl HdrError {
-    pub(crate) fn io(path: &Path, source: std::io::Error) -> HdrError {
+    pub(crate) fn io(path: &Path, error: std::io::Error) -> HdrError {
         HdrError::Io {
             path: path.to_owned(),
-            source,
+            error,
         }
     }
 

@@ -191,11 +191,9 @@ pub fn write_image(path: &Path, img: &HdrImage, opts: WriteOptions) -> Result<()
     write_atomic(path, &bytes)
 }
 
-/// Write `bytes` to `path` atomically: a temporary file in the same folder,
-/// fsync, rename over `path`, fsync of the folder (so that the rename itself
-/// survives a crash). A reader opening `path` meanwhile sees the previous
-/// file or the new one, whole, never a partial one.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), HdrError> {
+/// The folder `path` is written in and the temporary file [`write_atomic`]
+/// writes first (`.NAME.tmp-PID` beside it).
+fn temporary(path: &Path) -> Result<(PathBuf, PathBuf), HdrError> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
@@ -207,6 +205,28 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), HdrError> {
     tmp_name.push(name);
     tmp_name.push(format!(".tmp-{}", std::process::id()));
     let tmp = dir.join(tmp_name);
+    Ok((dir, tmp))
+}
+
+/// Check, before any work, that [`write_atomic`] can write `path`: its
+/// folder exists and takes a new file (the temporary file is created there
+/// and removed at once; `path` itself is not touched). A command calls it for
+/// each of its outputs before reading its inputs' pixels or opening a device,
+/// so that a missing or read-only folder is refused in a moment, not after
+/// the work, and no output of several is written when a later one would fail.
+/// The error names `path` and the OS's reason, like [`write_atomic`]'s.
+pub fn check_output(path: &Path) -> Result<(), HdrError> {
+    let (_, tmp) = temporary(path)?;
+    fs::File::create(&tmp).map_err(|e| HdrError::io(path, e))?;
+    fs::remove_file(&tmp).map_err(|e| HdrError::io(path, e))
+}
+
+/// Write `bytes` to `path` atomically: a temporary file in the same folder,
+/// fsync, rename over `path`, fsync of the folder (so that the rename itself
+/// survives a crash). A reader opening `path` meanwhile sees the previous
+/// file or the new one, whole, never a partial one.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), HdrError> {
+    let (dir, tmp) = temporary(path)?;
     let result = (|| {
         let mut f = fs::File::create(&tmp)?;
         f.write_all(bytes)?;

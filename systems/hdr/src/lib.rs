@@ -27,7 +27,9 @@ pub use exr_io::{ExrPrecision, MAX_EXPANSION};
 pub use eyelight_image::stats;
 pub use eyelight_image::{luminance_stats, LuminanceStats, StatsOptions};
 pub use eyelight_image::{Calibration, HdrImage, SourceInfo};
-pub use io::{decode_image, read_image, sniff, write_atomic, write_image, Format, WriteOptions};
+pub use io::{
+    check_output, decode_image, read_image, sniff, write_atomic, write_image, Format, WriteOptions,
+};
 pub use ldr::PngDepth;
 
 use eyelight_color::Cat;

@@ -7,10 +7,12 @@ use std::path::PathBuf;
 /// A scene that could not be loaded.
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
-    #[error("{file}: {source}")]
+    /// The OS refused the file. The message includes `error`'s text and
+    /// returns no `source()` (a message is whole; its cause is printed once).
+    #[error("{file}: {error}")]
     Io {
         file: PathBuf,
-        source: std::io::Error,
+        error: std::io::Error,
     },
     #[error("{file}: {size} bytes is more than the {limit} bytes a scene file may have")]
     TooLarge {

@@ -27,8 +27,16 @@ pub enum LightColor {
 pub enum ColorError {
     #[error("colour ({0}, {1}, {2}) has no positive luminance")]
     NoLuminance(f64, f64, f64),
+    /// The message includes the colour error's text and returns no
+    /// `source()` (a message is whole; its cause is printed once).
     #[error("colour temperature: {0}")]
-    Temperature(#[from] eyelight_color::ColorError),
+    Temperature(eyelight_color::ColorError),
+}
+
+impl From<eyelight_color::ColorError> for ColorError {
+    fn from(e: eyelight_color::ColorError) -> ColorError {
+        ColorError::Temperature(e)
+    }
 }
 
 impl LightColor {

@@ -185,9 +185,9 @@ fn parse_error(file: &Path, e: gltf::Error) -> SceneError {
 
 /// Read a file of at most [`MAX_FILE_BYTES`], checking the size first.
 fn read_bounded(path: &Path, named: &Path) -> Result<Vec<u8>, SceneError> {
-    let io = |source| SceneError::Io {
+    let io = |error| SceneError::Io {
         file: named.into(),
-        source,
+        error,
     };
     let size = std::fs::metadata(path).map_err(io)?.len();
     if size > MAX_FILE_BYTES {

@@ -141,10 +141,12 @@ impl Cuts {
 /// A scenario that could not be read or does not fit its scene.
 #[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
-    #[error("{file}: {source}")]
+    /// The OS refused the file. The message includes `error`'s text and
+    /// returns no `source()` (a message is whole; its cause is printed once).
+    #[error("{file}: {error}")]
     Io {
         file: PathBuf,
-        source: std::io::Error,
+        error: std::io::Error,
     },
     #[error("{file}: {size} bytes is more than the {limit} bytes a scenario may have")]
     TooLarge {
@@ -206,9 +208,9 @@ pub fn ron_options() -> ron::Options {
 impl Scenario {
     /// Read a scenario file.
     pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
-        let io = |source| ScenarioError::Io {
+        let io = |error| ScenarioError::Io {
             file: path.into(),
-            source,
+            error,
         };
         let size = std::fs::metadata(path).map_err(io)?.len();
         if size > MAX_SCENARIO_BYTES {
