@@ -172,6 +172,7 @@ impl Fixtures {
             std::fs::create_dir_all(f.dir.join(format!("folder.{ext}"))).unwrap();
             std::fs::write(f.dir.join(format!("empty.{ext}")), b"").unwrap();
         }
+        std::fs::copy(&f.gltf, f.dir.join("other.ron")).unwrap();
         for (from, ext) in [(&f.exr, "exr"), (&f.gltf, "gltf"), (&f.ron, "ron")] {
             let bytes = std::fs::read(from).unwrap();
             std::fs::write(
@@ -344,15 +345,19 @@ fn catalogue_rows(f: &Fixtures) -> Vec<Row> {
     let out_dir = |tag: &str| f.at(&format!("out-{tag}"));
     // What the image reader says (systems/hdr).
     let unknown = "unrecognised format: not OpenEXR, Radiance HDR, PNG or JPEG";
-    let exr_truncated = "";
+    let exr_empty = "empty file";
+    let exr_truncated = "invalid reference to missing bytes";
     // What the glTF loader says (systems/scene).
     let gltf_empty = "not a valid glTF 2.0 file";
     let gltf_other = "not a valid glTF 2.0 file";
     let gltf_truncated = "not a valid glTF 2.0 file";
     // What the scenario reader says.
-    let ron_empty = "";
-    let ron_other = "";
-    let ron_truncated = "";
+    let ron_empty = "Expected opening `(` for struct `Scenario`";
+    let ron_other = ron_empty;
+    let ron_truncated = "Expected comma";
+    // A file of another format named as a scenario (reference and sweep take
+    // a glTF scene or, by its extension, a scenario).
+    let other_ron = f.at("other.ron");
 
     // info FILE
     input_rows(
@@ -363,7 +368,7 @@ fn catalogue_rows(f: &Fixtures) -> Vec<Row> {
         |_, p| v(&["info", &s(p)]),
         &f.gltf,
         unknown,
-        unknown,
+        exr_empty,
         exr_truncated,
         |_| vec![],
     );
@@ -385,7 +390,7 @@ fn catalogue_rows(f: &Fixtures) -> Vec<Row> {
         |t, p| v(&["tonemap", &s(p), &s(&out_exr(t)), "--op", "reinhard"]),
         &f.gltf,
         unknown,
-        unknown,
+        exr_empty,
         exr_truncated,
         |t| vec![out_exr(t)],
     );
@@ -419,7 +424,7 @@ fn catalogue_rows(f: &Fixtures) -> Vec<Row> {
         |_, p| v(&["compare", &s(p), &exr]),
         &f.gltf,
         unknown,
-        unknown,
+        exr_empty,
         exr_truncated,
         |_| vec![],
     );
@@ -450,7 +455,7 @@ fn catalogue_rows(f: &Fixtures) -> Vec<Row> {
         |t, p| v(&["balance", &s(p), &s(&out_exr(t)), "--estimator", "grey-world"]),
         &f.gltf,
         unknown,
-        unknown,
+        exr_empty,
         exr_truncated,
         |t| vec![out_exr(t)],
     );
@@ -511,7 +516,7 @@ fn catalogue_rows(f: &Fixtures) -> Vec<Row> {
         |t, p| sequence(&s(p), &out_dir(t)),
         &f.gltf,
         unknown,
-        unknown,
+        exr_empty,
         exr_truncated,
         |t| vec![out_dir(t)],
     );
@@ -519,7 +524,14 @@ fn catalogue_rows(f: &Fixtures) -> Vec<Row> {
     let o = out_dir("sequence-bad");
     let mut args = sequence(&exr, &o);
     args.extend(v(&["--hz", "0"]));
-    bad_value(&mut rows, "sequence", args, &["--hz", "0"], "", vec![o]);
+    bad_value(
+        &mut rows,
+        "sequence",
+        args,
+        &["--hz 0"],
+        "must be a number of ticks per second",
+        vec![o],
+    );
 
     // render SCENE OUT --size 16x16 (fails before the device)
     let render = |scene: &str, o: &Path| v(&["render", scene, &s(o), "--size", "16x16"]);
@@ -550,9 +562,22 @@ fn catalogue_rows(f: &Fixtures) -> Vec<Row> {
         untouched: vec![o, ind],
     });
     let o = out_exr("render-bad");
-    let mut args = render(&gltf, &o);
-    args.extend(v(&["--size", "0x9"]));
-    bad_value(&mut rows, "render", args, &["--size", "0x9"], "is not a size", vec![o]);
+    bad_value(
+        &mut rows,
+        "render",
+        v(&["render", &gltf, &s(&o), "--size", "0x9"]),
+        &["--size", "'0x9'"],
+        "is not a size of 1 to 16384 pixels",
+        vec![o.clone()],
+    );
+    bad_value(
+        &mut rows,
+        "render",
+        v(&["render", &gltf, &s(&o), "--size", "16x16", "--lpv-cells", "3"]),
+        &["--lpv-cells"],
+        "resolution",
+        vec![o],
+    );
 
     // reference INPUT OUT --spp 1 --size 8x8, a glTF scene and a scenario
     let reference = |input: &str, o: &Path| {
@@ -576,7 +601,7 @@ fn catalogue_rows(f: &Fixtures) -> Vec<Row> {
         "reference",
         "ron",
         |t, p| reference(&s(p), &out_exr(t)),
-        &f.gltf,
+        &other_ron,
         ron_other,
         ron_empty,
         ron_truncated,
@@ -598,9 +623,22 @@ fn catalogue_rows(f: &Fixtures) -> Vec<Row> {
         untouched: vec![o, var],
     });
     let o = out_exr("reference-bad");
-    let mut args = reference(&gltf, &o);
-    args.extend(v(&["--spp", "0"]));
-    bad_value(&mut rows, "reference", args, &["--spp", "0"], "", vec![o]);
+    bad_value(
+        &mut rows,
+        "reference",
+        v(&["reference", &gltf, &s(&o), "--spp", "0"]),
+        &["--spp", "'0'"],
+        "is not in 1..=1000000",
+        vec![o.clone()],
+    );
+    bad_value(
+        &mut rows,
+        "reference",
+        v(&["reference", &gltf, &s(&o), "--camera", "7"]),
+        &["--camera 7"],
+        "the file has 1 camera(s)",
+        vec![o],
+    );
 
     // sweep SCENARIO --out DIR (fails before the references and the device)
     let sweep = |input: &str, o: &Path| v(&["sweep", input, "--out", &s(o), "--spp", "1"]);
@@ -610,7 +648,7 @@ fn catalogue_rows(f: &Fixtures) -> Vec<Row> {
         "sweep",
         "ron",
         |t, p| sweep(&s(p), &out_dir(t)),
-        &f.gltf,
+        &other_ron,
         ron_other,
         ron_empty,
         ron_truncated,
@@ -620,7 +658,14 @@ fn catalogue_rows(f: &Fixtures) -> Vec<Row> {
     let o = out_dir("sweep-bad");
     let mut args = sweep(&ron, &o);
     args.extend(v(&["--configs", "nonsense"]));
-    bad_value(&mut rows, "sweep", args, &["--configs", "nonsense"], "", vec![o]);
+    bad_value(
+        &mut rows,
+        "sweep",
+        args,
+        &["--configs", "'nonsense'"],
+        "is not a configuration",
+        vec![o],
+    );
 
     // run SCENARIO --renderer flat --ticks 1 --size 8x8 --out DIR
     let run = |input: &str, o: &Path| {
@@ -657,7 +702,7 @@ fn catalogue_rows(f: &Fixtures) -> Vec<Row> {
         let o = out_dir(&format!("run-resume-{}", kind as u8));
         let cause = match kind {
             Kind::Missing => read_error(&snap),
-            _ => String::new(),
+            _ => "not an eyelight snapshot".to_owned(),
         };
         rows.push(Row {
             command: "run",
@@ -672,7 +717,22 @@ fn catalogue_rows(f: &Fixtures) -> Vec<Row> {
     let o = out_dir("run-bad");
     let mut args = run(&ron, &o);
     args.extend(v(&["--every", "0"]));
-    bad_value(&mut rows, "run", args, &["--every 0"], "", vec![o]);
+    bad_value(
+        &mut rows,
+        "run",
+        args,
+        &["--every 0"],
+        "write every K-th frame",
+        vec![o.clone()],
+    );
+    bad_value(
+        &mut rows,
+        "run",
+        v(&["run", &ron, "--renderer", "nope", "--out", &s(&o)]),
+        &["--renderer", "'nope'"],
+        "invalid value",
+        vec![o],
+    );
 
     // scenes --out DIR
     output_rows(&mut rows, f, "scenes", None, |o| v(&["scenes", "--out", &s(o)]));

@@ -194,19 +194,34 @@ impl GpuContext {
         Ok(bytes)
     }
 
-    /// Runs `f` inside a validation and out-of-memory error scope and turns
-    /// a reported error into [`GpuError::Reported`].
+    /// Runs `f` inside validation, internal and out-of-memory error scopes
+    /// and turns a reported error into [`GpuError::Reported`], its message on
+    /// one line. (An internal error — a shader the backend cannot translate,
+    /// such as a depth `textureLoad` on GL — outside an `Internal` scope goes
+    /// to wgpu's default handler, which panics.)
     pub fn checked<T>(&self, f: impl FnOnce() -> T) -> Result<T, GpuError> {
         let oom = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let internal = self.device.push_error_scope(wgpu::ErrorFilter::Internal);
         let val = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let out = f();
         let v = pollster::block_on(val.pop());
+        let i = pollster::block_on(internal.pop());
         let o = pollster::block_on(oom.pop());
-        match v.or(o) {
-            Some(e) => Err(GpuError::Reported(e.to_string())),
+        match v.or(i).or(o) {
+            Some(e) => Err(GpuError::Reported(one_line(&e.to_string()))),
             None => Ok(out),
         }
     }
+}
+
+/// wgpu's multi-line error text ("Validation Error\n\nCaused by:\n  In …")
+/// as one line: its lines trimmed and joined by ": ", "Caused by:" left out.
+fn one_line(text: &str) -> String {
+    text.lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && *l != "Caused by:")
+        .collect::<Vec<_>>()
+        .join(": ")
 }
 
 /// A buffer of `size` bytes for `usage`, not mapped at creation: the one
