@@ -101,15 +101,33 @@ const NOT_APPLICABLE: &[(&str, Kind, &str)] = &[
     ("adapt", Kind::OtherFormat, "reads no file"),
     ("adapt", Kind::Truncated, "reads no file"),
     ("adapt", Kind::OutMissingFolder, "creates its --out folder"),
-    ("sequence", Kind::OutMissingFolder, "creates its --out folder"),
+    (
+        "sequence",
+        Kind::OutMissingFolder,
+        "creates its --out folder",
+    ),
     ("sweep", Kind::OutMissingFolder, "creates its --out folder"),
     ("run", Kind::OutMissingFolder, "creates its --out folder"),
-    ("scenes", Kind::Missing, "reads no file"),
-    ("scenes", Kind::Directory, "reads no file"),
-    ("scenes", Kind::Unreadable, "reads no file"),
-    ("scenes", Kind::Empty, "reads no file"),
-    ("scenes", Kind::OtherFormat, "reads no file"),
-    ("scenes", Kind::Truncated, "reads no file"),
+    (
+        "scenes",
+        Kind::Directory,
+        "reads only its own files (--check)",
+    ),
+    (
+        "scenes",
+        Kind::Unreadable,
+        "reads only its own files (--check)",
+    ),
+    (
+        "scenes",
+        Kind::OtherFormat,
+        "reads only its own files (--check)",
+    ),
+    (
+        "scenes",
+        Kind::Truncated,
+        "reads only its own files (--check)",
+    ),
     ("scenes", Kind::OutMissingFolder, "creates its --out folder"),
 ];
 
@@ -173,6 +191,14 @@ impl Fixtures {
             std::fs::write(f.dir.join(format!("empty.{ext}")), b"").unwrap();
         }
         std::fs::copy(&f.gltf, f.dir.join("other.ron")).unwrap();
+        // The committed scenes, one of them emptied: `scenes --check` input.
+        let stale = f.dir.join("stale-scenes");
+        std::fs::create_dir_all(&stale).unwrap();
+        for e in std::fs::read_dir(root.join("assets/scenes")).unwrap() {
+            let p = e.unwrap().path();
+            std::fs::copy(&p, stale.join(p.file_name().unwrap())).unwrap();
+        }
+        std::fs::write(stale.join("cornell.gltf"), b"").unwrap();
         for (from, ext) in [(&f.exr, "exr"), (&f.gltf, "gltf"), (&f.ron, "ron")] {
             let bytes = std::fs::read(from).unwrap();
             std::fs::write(
@@ -208,7 +234,8 @@ fn create_error(p: &Path, folder: bool) -> String {
     } else {
         std::fs::File::create(p).map(drop)
     };
-    r.expect_err("the fixture must refuse a new file").to_string()
+    r.expect_err("the fixture must refuse a new file")
+        .to_string()
 }
 
 const UNREADABLE: &str = "/proc/self/mem";
@@ -409,7 +436,15 @@ fn catalogue_rows(f: &Fixtures) -> Vec<Row> {
     bad_value(
         &mut rows,
         "tonemap",
-        v(&["tonemap", &exr, &s(&o), "--op", "reinhard", "--saturation", "2"]),
+        v(&[
+            "tonemap",
+            &exr,
+            &s(&o),
+            "--op",
+            "reinhard",
+            "--saturation",
+            "2",
+        ]),
         &["--saturation", "2"],
         "outside [0, 1]",
         vec![o],
@@ -452,7 +487,15 @@ fn catalogue_rows(f: &Fixtures) -> Vec<Row> {
         f,
         "balance",
         "exr",
-        |t, p| v(&["balance", &s(p), &s(&out_exr(t)), "--estimator", "grey-world"]),
+        |t, p| {
+            v(&[
+                "balance",
+                &s(p),
+                &s(&out_exr(t)),
+                "--estimator",
+                "grey-world",
+            ])
+        },
         &f.gltf,
         unknown,
         exr_empty,
@@ -573,16 +616,23 @@ fn catalogue_rows(f: &Fixtures) -> Vec<Row> {
     bad_value(
         &mut rows,
         "render",
-        v(&["render", &gltf, &s(&o), "--size", "16x16", "--lpv-cells", "3"]),
+        v(&[
+            "render",
+            &gltf,
+            &s(&o),
+            "--size",
+            "16x16",
+            "--lpv-cells",
+            "3",
+        ]),
         &["--lpv-cells"],
         "resolution",
         vec![o],
     );
 
     // reference INPUT OUT --spp 1 --size 8x8, a glTF scene and a scenario
-    let reference = |input: &str, o: &Path| {
-        v(&["reference", input, &s(o), "--spp", "1", "--size", "8x8"])
-    };
+    let reference =
+        |input: &str, o: &Path| v(&["reference", input, &s(o), "--spp", "1", "--size", "8x8"]);
     input_rows(
         &mut rows,
         f,
@@ -734,8 +784,29 @@ fn catalogue_rows(f: &Fixtures) -> Vec<Row> {
         vec![o],
     );
 
-    // scenes --out DIR
-    output_rows(&mut rows, f, "scenes", None, |o| v(&["scenes", "--out", &s(o)]));
+    // scenes --out DIR, and --check: a folder that is missing, and one whose
+    // cornell.gltf is empty (a stale file; the others are up to date).
+    let missing = f.at("missing-scenes");
+    rows.push(Row {
+        command: "scenes",
+        kind: Kind::Missing,
+        args: v(&["scenes", "--check", "--out", &s(&missing)]),
+        names: vec![s(&missing)],
+        cause: read_error(&missing),
+        untouched: vec![missing.clone()],
+    });
+    let stale = f.at("stale-scenes");
+    rows.push(Row {
+        command: "scenes",
+        kind: Kind::Empty,
+        args: v(&["scenes", "--check", "--out", &s(&stale)]),
+        names: vec![s(&stale.join("cornell.gltf"))],
+        cause: "differs from its builder".to_owned(),
+        untouched: vec![],
+    });
+    output_rows(&mut rows, f, "scenes", None, |o| {
+        v(&["scenes", "--out", &s(o)])
+    });
     let o = out_dir("scenes-bad");
     bad_value(
         &mut rows,
@@ -984,5 +1055,8 @@ fn the_printer_says_each_cause_once() {
     assert_eq!(line, format!("a.exr: {cause}"));
     // Line breaks inside a message do not make a second line.
     let e = anyhow::anyhow!("bad header\n  at byte 4\n").context("b.exr");
-    assert_eq!(eyelight::cli::error_line(&e), "b.exr: bad header; at byte 4");
+    assert_eq!(
+        eyelight::cli::error_line(&e),
+        "b.exr: bad header; at byte 4"
+    );
 }

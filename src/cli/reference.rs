@@ -139,9 +139,13 @@ pub fn run(args: &ReferenceArgs) -> anyhow::Result<ExitCode> {
     let (scene, inputs, which) = frame(args)?;
     // Every output's folder before the trace: a bad one costs nothing and no
     // output is written when another would fail.
-    for out in [Some(&args.out), args.indirect.as_ref(), args.variance.as_ref()]
-        .into_iter()
-        .flatten()
+    for out in [
+        Some(&args.out),
+        args.indirect.as_ref(),
+        args.variance.as_ref(),
+    ]
+    .into_iter()
+    .flatten()
     {
         eyelight_hdr::check_output(out)?;
     }

@@ -22,7 +22,10 @@ pub struct ScenesArgs {
 }
 
 pub fn run(args: &ScenesArgs) -> anyhow::Result<ExitCode> {
-    if !args.check {
+    if args.check {
+        // A folder that cannot be listed is one error, not one per scene.
+        std::fs::read_dir(&args.out).with_context(|| format!("{}", args.out.display()))?;
+    } else {
         std::fs::create_dir_all(&args.out)
             .with_context(|| format!("{}: cannot create the folder", args.out.display()))?;
     }
@@ -53,13 +56,13 @@ pub fn run(args: &ScenesArgs) -> anyhow::Result<ExitCode> {
             );
         }
     }
-    if stale.is_empty() {
-        Ok(ExitCode::SUCCESS)
-    } else {
-        for s in &stale {
-            eprintln!("error: {s}");
-        }
-        eprintln!("run `eyelight scenes` to rewrite them");
-        Ok(ExitCode::FAILURE)
+    if !stale.is_empty() {
+        // One error line: each stale file, then the cure.
+        anyhow::bail!(
+            "{}; run `eyelight scenes --out {}` to rewrite them",
+            stale.join("; "),
+            args.out.display()
+        );
     }
+    Ok(ExitCode::SUCCESS)
 }
