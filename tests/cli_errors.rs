@@ -1035,7 +1035,7 @@ fn the_reliability_doc_lists_the_catalogue() {
 #[test]
 fn the_printer_says_each_cause_once() {
     // A dependency's error that shows its cause and returns it as its
-    // source (as image::ImageError::IoError does), under a context layer.
+    // source (as image::ImageError::Decoding does), under a context layer.
     #[derive(Debug)]
     struct Both(std::io::Error);
     impl std::fmt::Display for Both {

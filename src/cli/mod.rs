@@ -66,9 +66,9 @@ pub enum Command {
 /// added with anyhow's `.context(...)`, a layer whose message says only
 /// that. This printer walks the chain once (what anyhow's `{:#}` does), and
 /// skips a layer whose text the line already ends with: a dependency's error
-/// that both shows and returns its cause (`image::ImageError::IoError`) is
-/// not printed twice. Line breaks inside a message become `"; "`, so the
-/// error is one line. `tests/cli_errors.rs` checks every command's bad
+/// that both shows and returns its cause (`image::ImageError::Decoding`
+/// does) is not printed twice. Line breaks inside a message become `"; "`,
+/// so the error is one line. `tests/cli_errors.rs` checks every command's bad
 /// inputs against this; docs/reliability.md lists what it covers.
 pub fn error_line(e: &anyhow::Error) -> String {
     let mut line = String::new();
