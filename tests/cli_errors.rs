@@ -241,8 +241,10 @@ fn create_error(p: &Path, folder: bool) -> String {
 const UNREADABLE: &str = "/proc/self/mem";
 const READ_ONLY: &str = "/sys";
 
-/// The input-side rows of a command whose input `slot` is given by `argv`.
-/// `what` names the input's family: "exr", "gltf" or "ron".
+/// The six input rows of `command` (missing to truncated): `argv(tag, input)`
+/// makes its arguments, `ext` picks the fixtures' family ("exr", "gltf" or
+/// "ron"), `other` is its file of another format, the `*_cause`s are what its
+/// reader says of a damaged file, and `untouched(tag)` its outputs.
 #[allow(clippy::too_many_arguments)]
 fn input_rows(
     rows: &mut Vec<Row>,
