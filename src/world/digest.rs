@@ -12,7 +12,8 @@
 //!   `to_bits()` of every float: the camera (position, rotation, vertical
 //!   field of view, aspect, near, far), each light (kind and cone angles,
 //!   position, direction, colour, intensity, range) and each object pose
-//!   (translation, rotation). It is the same for any renderer, output
+//!   (translation, rotation), as `state` describes them (the description the
+//!   snapshot saves and restores). It is the same for any renderer, output
 //!   setting or thread count.
 //! - the **world digest** covers the previous world digest, this tick's
 //!   simulation digest and the eye's state (the adaptation model's state

@@ -18,6 +18,7 @@ pub mod digest;
 pub mod flat;
 pub mod resources;
 pub mod snapshot;
+pub mod state;
 pub mod systems;
 pub mod visual;
 
@@ -28,7 +29,7 @@ use bevy_ecs::schedule::{IntoScheduleConfigs, Schedule};
 use bevy_ecs::schedule::{LogLevel, ScheduleBuildSettings};
 use bevy_ecs::world::World;
 use eyelight_scene::scenario::{ObjectPose, Scenario};
-use eyelight_scene::{load_gltf, LightKind, LoadOptions, Scene};
+use eyelight_scene::{load_gltf, LoadOptions, Scene};
 
 use crate::renderer::{ObjectIndex, Renderer};
 use clock::SimClock;
@@ -230,6 +231,7 @@ impl Walkthrough {
             .u8(clock.started as u8);
         let d = *self.world.resource::<Digests>();
         e.u64(d.simulation).u64(d.world);
+        // The entities in stable-id order, each as `state` describes it.
         let mut cams: Vec<_> = self
             .world
             .query::<(&StableId, &CameraState)>()
@@ -238,14 +240,9 @@ impl Walkthrough {
             .collect();
         cams.sort_by_key(|c| c.0);
         e.u64(cams.len() as u64);
-        for (id, c) in &cams {
-            e.u64(id.0)
-                .f32s(&c.position.to_array())
-                .f32s(&c.rotation.to_array())
-                .f32(c.yfov)
-                .opt_f32(c.aspect)
-                .f32(c.znear)
-                .opt_f32(c.zfar);
+        for (id, c) in &mut cams {
+            e.u64(id.0);
+            state::camera(e, c).expect("writing cannot fail");
         }
         let mut lights: Vec<_> = self
             .world
@@ -255,21 +252,9 @@ impl Walkthrough {
             .collect();
         lights.sort_by_key(|l| l.0);
         e.u64(lights.len() as u64);
-        for (id, l) in &lights {
+        for (id, l) in &mut lights {
             e.u64(id.0);
-            match l.kind {
-                LightKind::Point => e.u8(0),
-                LightKind::Spot {
-                    inner_cone_angle,
-                    outer_cone_angle,
-                } => e.u8(1).f32(inner_cone_angle).f32(outer_cone_angle),
-                LightKind::Directional => e.u8(2),
-            };
-            e.f32s(&l.position.to_array())
-                .f32s(&l.direction.to_array())
-                .f32s(&l.color)
-                .f32(l.intensity)
-                .opt_f32(l.range);
+            state::light(e, id.0, l).expect("writing cannot fail");
         }
         let mut objects: Vec<_> = self
             .world
@@ -279,10 +264,9 @@ impl Walkthrough {
             .collect();
         objects.sort_by_key(|o| o.0);
         e.u64(objects.len() as u64);
-        for (id, p) in &objects {
-            e.u64(id.0)
-                .f32s(&p.translation.to_array())
-                .f32s(&p.rotation.to_array());
+        for (id, p) in &mut objects {
+            e.u64(id.0);
+            state::object(e, p).expect("writing cannot fail");
         }
         self.eye().save(e);
     }
@@ -310,93 +294,86 @@ impl Walkthrough {
         };
         *self.world.resource_mut::<Digests>() = digests;
 
+        // Each record is read over the entity of its id, as `state` describes it; the
+        // world changes only once every record has been read.
         let n = d.count(8, "cameras")?;
+        let mut q = self.world.query::<(&StableId, &mut CameraState)>();
+        let have: Vec<(StableId, eyelight_scene::Camera)> = q
+            .iter(&self.world)
+            .map(|(id, c)| (*id, c.0.clone()))
+            .collect();
+        if have.len() != n {
+            anyhow::bail!("it has {n} cameras, the world {}", have.len());
+        }
         let mut cams = Vec::with_capacity(n);
         for _ in 0..n {
             let id = StableId(d.u64("camera id")?);
-            let position = d.f32s::<3>("camera position")?;
-            let rotation = d.f32s::<4>("camera rotation")?;
-            let yfov = d.f32("camera field of view")?;
-            let aspect = d.opt_f32("camera aspect")?;
-            let znear = d.f32("camera near plane")?;
-            let zfar = d.opt_f32("camera far plane")?;
-            cams.push((id, position, rotation, yfov, aspect, znear, zfar));
-        }
-        let mut q = self.world.query::<(&StableId, &mut CameraState)>();
-        if q.iter(&self.world).count() != cams.len() {
-            anyhow::bail!("it has {} cameras, the world 1", cams.len());
-        }
-        for (id, mut c) in q.iter_mut(&mut self.world) {
-            let Some(s) = cams.iter().find(|s| s.0 == *id) else {
+            let Some((_, c)) = have.iter().find(|h| h.0 == id) else {
                 anyhow::bail!("it has no camera {:#x}", id.0);
             };
-            c.0.position = glam::Vec3::from_array(s.1);
-            c.0.rotation = glam::Quat::from_array(s.2);
-            c.0.yfov = s.3;
-            c.0.aspect = s.4;
-            c.0.znear = s.5;
-            c.0.zfar = s.6;
+            let mut c = c.clone();
+            state::camera(d, &mut c)?;
+            cams.push((id, c));
         }
 
         let n = d.count(8, "lights")?;
+        let mut q = self.world.query::<(&StableId, &mut LightState)>();
+        let have: Vec<(StableId, eyelight_scene::Light)> = q
+            .iter(&self.world)
+            .map(|(id, l)| (*id, l.light.clone()))
+            .collect();
+        if have.len() != n {
+            anyhow::bail!("it has {n} lights, the scene {}", have.len());
+        }
         let mut lights = Vec::with_capacity(n);
         for _ in 0..n {
             let id = StableId(d.u64("light id")?);
-            let kind = match d.u8("light kind")? {
-                0 => LightKind::Point,
-                1 => LightKind::Spot {
-                    inner_cone_angle: d.f32("spot inner cone")?,
-                    outer_cone_angle: d.f32("spot outer cone")?,
-                },
-                2 => LightKind::Directional,
-                k => anyhow::bail!("its light {:#x} has kind {k}", id.0),
-            };
-            let position = d.f32s::<3>("light position")?;
-            let direction = d.f32s::<3>("light direction")?;
-            let color = d.f32s::<3>("light colour")?;
-            let intensity = d.f32("light intensity")?;
-            let range = d.opt_f32("light range")?;
-            lights.push((id, kind, position, direction, color, intensity, range));
-        }
-        let mut q = self.world.query::<(&StableId, &mut LightState)>();
-        let have = q.iter(&self.world).count();
-        if have != lights.len() {
-            anyhow::bail!("it has {} lights, the scene {have}", lights.len());
-        }
-        for (id, mut l) in q.iter_mut(&mut self.world) {
-            let Some(s) = lights.iter().find(|s| s.0 == *id) else {
+            let Some((_, scene)) = have.iter().find(|h| h.0 == id) else {
                 anyhow::bail!("it has no light {:#x}", id.0);
             };
-            if std::mem::discriminant(&s.1) != std::mem::discriminant(&l.light.kind) {
+            let mut l = scene.clone();
+            state::light(d, id.0, &mut l)?;
+            if std::mem::discriminant(&l.kind) != std::mem::discriminant(&scene.kind) {
                 anyhow::bail!("its light {:#x} is of another kind than the scene's", id.0);
             }
-            l.light.kind = s.1;
-            l.light.position = glam::Vec3::from_array(s.2);
-            l.light.direction = glam::Vec3::from_array(s.3);
-            l.light.color = s.4;
-            l.light.intensity = s.5;
-            l.light.range = s.6;
+            lights.push((id, l));
         }
 
         let n = d.count(8, "objects")?;
+        let mut q = self.world.query::<(&StableId, &mut ObjectState)>();
+        let have: Vec<(StableId, ObjectPose)> =
+            q.iter(&self.world).map(|(id, o)| (*id, o.pose)).collect();
+        if have.len() != n {
+            anyhow::bail!("it has {n} objects, the scene {}", have.len());
+        }
         let mut objects = Vec::with_capacity(n);
         for _ in 0..n {
             let id = StableId(d.u64("object id")?);
-            let t = d.f32s::<3>("object translation")?;
-            let r = d.f32s::<4>("object rotation")?;
-            objects.push((id, t, r));
-        }
-        let mut q = self.world.query::<(&StableId, &mut ObjectState)>();
-        let have = q.iter(&self.world).count();
-        if have != objects.len() {
-            anyhow::bail!("it has {} objects, the scene {have}", objects.len());
-        }
-        for (id, mut o) in q.iter_mut(&mut self.world) {
-            let Some(s) = objects.iter().find(|s| s.0 == *id) else {
+            let Some((_, p)) = have.iter().find(|h| h.0 == id) else {
                 anyhow::bail!("it has no object {:#x}", id.0);
             };
-            o.pose.translation = glam::Vec3::from_array(s.1);
-            o.pose.rotation = glam::Quat::from_array(s.2);
+            let mut p = *p;
+            state::object(d, &mut p)?;
+            objects.push((id, p));
+        }
+
+        let mut q = self.world.query::<(&StableId, &mut CameraState)>();
+        for (id, mut c) in q.iter_mut(&mut self.world) {
+            if let Some((_, s)) = cams.iter().find(|s| s.0 == *id) {
+                c.0 = s.clone();
+            }
+        }
+        let mut q = self.world.query::<(&StableId, &mut LightState)>();
+        for (id, mut l) in q.iter_mut(&mut self.world) {
+            if let Some((_, s)) = lights.iter().find(|s| s.0 == *id) {
+                l.light = s.clone();
+            }
+        }
+        let mut q = self.world.query::<(&StableId, &mut ObjectState)>();
+        for (id, mut o) in q.iter_mut(&mut self.world) {
+            if let Some((_, s)) = objects.iter().find(|s| s.0 == *id) {
+                o.pose = *s;
+            }
         }
         self.world.non_send_mut::<EyeSlot>().0.restore(d)
     }

@@ -3,12 +3,12 @@
 use std::time::Instant;
 
 use bevy_ecs::prelude::*;
-use eyelight_scene::LightKind;
 
 use super::clock::SimClock;
 use super::components::{CameraState, LightState, ObjectState, StableId};
 use super::digest::Fnv1a64;
 use super::resources::*;
+use super::state;
 use super::visual;
 use crate::renderer::FrameInputs;
 
@@ -245,43 +245,25 @@ pub fn digest(
         .word(clock.tick)
         .word(clock.t_ns())
         .word(clock.clock.step_ns);
+    // The entities in stable-id order, each as `state` describes it (as a snapshot saves it).
     let mut cams: Vec<_> = camera.iter().collect();
     cams.sort_by_key(|(id, _)| **id);
     for (id, c) in cams {
-        let c = &c.0;
-        h.word(id.0)
-            .f32s(&c.position.to_array())
-            .f32s(&c.rotation.to_array())
-            .f32(c.yfov)
-            .opt_f32(c.aspect)
-            .f32(c.znear)
-            .opt_f32(c.zfar);
+        h.word(id.0);
+        state::camera(&mut h, &mut c.0.clone()).expect("digesting cannot fail");
     }
     let mut ls: Vec<_> = lights.iter().collect();
     ls.sort_by_key(|(id, _)| **id);
     for (id, l) in ls {
-        let l = &l.light;
         h.word(id.0);
-        match l.kind {
-            LightKind::Point => h.word(0),
-            LightKind::Spot {
-                inner_cone_angle,
-                outer_cone_angle,
-            } => h.word(1).f32(inner_cone_angle).f32(outer_cone_angle),
-            LightKind::Directional => h.word(2),
-        };
-        h.f32s(&l.position.to_array())
-            .f32s(&l.direction.to_array())
-            .f32s(&l.color)
-            .f32(l.intensity)
-            .opt_f32(l.range);
+        state::light(&mut h, id.0, &mut l.light.clone()).expect("digesting cannot fail");
     }
     let mut os: Vec<_> = objects.iter().collect();
     os.sort_by_key(|(id, _)| **id);
     for (id, o) in os {
-        h.word(id.0)
-            .f32s(&o.pose.translation.to_array())
-            .f32s(&o.pose.rotation.to_array());
+        h.word(id.0);
+        let mut pose = o.pose;
+        state::object(&mut h, &mut pose).expect("digesting cannot fail");
     }
     let simulation = h.finish();
     let mut h = Fnv1a64::default();
