@@ -23,7 +23,7 @@ fn main() -> Result<()> {
         .unwrap_or_else(|| "target/cornell_pair.exr".into());
     let (w, h) = args
         .get(1)
-        .map(|s| eyelight::cli::render::parse_size(s).map_err(anyhow::Error::msg))
+        .map(|s| eyelight::renderer::parse_size(s).map_err(anyhow::Error::msg))
         .transpose()?
         .unwrap_or((480, 360));
     let path = std::path::Path::new("assets/scenes/cornell.gltf");

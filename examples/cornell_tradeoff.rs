@@ -17,7 +17,7 @@
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use eyelight::cli::sweep::errors;
+use eyelight::lpv_auto::metrics::errors;
 use eyelight::lpv_auto::{choose, front_path_for_scene, read_front, DEFAULT_BUDGET};
 use eyelight::reference::reference_of;
 use eyelight::renderer::{FrameInputs, GpuRenderer, Renderer};
@@ -34,7 +34,7 @@ fn main() -> Result<()> {
         .unwrap_or_else(|| "target/cornell_tradeoff.exr".into());
     let (w, h) = args
         .get(1)
-        .map(|s| eyelight::cli::render::parse_size(s).map_err(anyhow::Error::msg))
+        .map(|s| eyelight::renderer::parse_size(s).map_err(anyhow::Error::msg))
         .transpose()?
         .unwrap_or((320, 240));
     let spp: u32 = args

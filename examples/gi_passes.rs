@@ -37,7 +37,7 @@ fn main() -> Result<()> {
         .unwrap_or_else(|| "assets/scenes/cornell.gltf".into());
     let mut sizes: Vec<(u32, u32)> = args
         .iter()
-        .filter_map(|a| eyelight::cli::render::parse_size(a).ok())
+        .filter_map(|a| eyelight::renderer::parse_size(a).ok())
         .collect();
     if sizes.is_empty() {
         sizes = vec![(1280, 720), (1920, 1080)];

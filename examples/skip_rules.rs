@@ -104,7 +104,7 @@ fn main() -> Result<()> {
                     .context("--ticks: a whole number ≥ 2")?
             }
             "--size" => {
-                size = eyelight::cli::render::parse_size(&args.next().unwrap_or_default())
+                size = eyelight::renderer::parse_size(&args.next().unwrap_or_default())
                     .map_err(|e| anyhow::anyhow!("--size: {e}"))?
             }
             "--out" => out = Some(PathBuf::from(args.next().context("--out: a file")?)),

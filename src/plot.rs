@@ -7,6 +7,7 @@
 use std::path::Path;
 
 use anyhow::Context;
+use eyelight_adapt::Sample;
 use image::ImageEncoder;
 
 /// An RGB colour, sRGB 8-bit.
@@ -584,5 +585,70 @@ mod tests {
         let (a, b) = (p.render(), p.render());
         assert_eq!(a.pixels, b.pixels);
         assert!(a.pixels.chunks(3).any(|c| c == [200, 0, 0]));
+    }
+}
+
+/// Log10 luminance against time of recorded `samples`, with the stimulus
+/// drawn through the `(t_ns, cd/m²)` points `stimulus` (minutes beyond
+/// 10 min, seconds below).
+pub fn samples_plot(title: &str, stimulus: &[(u64, f64)], samples: &[Sample]) -> Plot {
+    let end = samples.last().map_or(0, |s| s.t_ns);
+    let (unit, label) = if end > 600_000_000_000 {
+        (60e9, "TIME (MIN)")
+    } else {
+        (1e9, "TIME (S)")
+    };
+    let lg = |v: f64| v.max(1e-6).log10();
+    let stride = samples.len().div_ceil(4000).max(1);
+    let picked: Vec<&Sample> = samples
+        .iter()
+        .step_by(stride)
+        .chain(samples.last())
+        .collect();
+    let line = |f: &dyn Fn(&Sample) -> f64| -> Vec<(f64, f64)> {
+        picked
+            .iter()
+            .map(|s| (s.t_ns as f64 / unit, lg(f(s))))
+            .collect()
+    };
+    let stim: Vec<(f64, f64)> = stimulus
+        .iter()
+        .map(|&(t, l)| (t as f64 / unit, lg(l)))
+        .collect();
+    Plot {
+        width: 960,
+        height: 540,
+        title: title.to_string(),
+        x_label: label.into(),
+        y_label: "LOG10 LUMINANCE (CD/M2)".into(),
+        x_range: Some((0.0, end as f64 / unit)),
+        y_range: None,
+        series: vec![
+            Series {
+                label: "STIMULUS".into(),
+                color: [150, 150, 150],
+                dashed: false,
+                points: stim,
+            },
+            Series {
+                label: "CONE ADAPTATION".into(),
+                color: [230, 120, 0],
+                dashed: false,
+                points: line(&|s| s.readout.cone),
+            },
+            Series {
+                label: "ROD ADAPTATION (SCOT.)".into(),
+                color: [30, 90, 210],
+                dashed: false,
+                points: line(&|s| s.readout.rod),
+            },
+            Series {
+                label: "THRESHOLD".into(),
+                color: [200, 20, 40],
+                dashed: true,
+                points: line(&|s| s.readout.threshold),
+            },
+        ],
+        bands: vec![],
     }
 }

@@ -374,7 +374,7 @@ pub struct GpuRenderer {
 }
 
 impl GpuRenderer {
-    /// A device (see `eyelight_gpu::context` for how one is chosen), the
+    /// A device (see `eyelight_gpu_core::context` for how one is chosen), the
     /// scene uploaded, passes for `width × height` frames, with the default
     /// LPV indirect light.
     pub fn new(scene: &Scene, width: u32, height: u32) -> Result<GpuRenderer> {
@@ -669,4 +669,19 @@ pub fn gi_settings_of(r: &eyelight_scene::scenario::RendererSettings) -> Option<
     s.lookup.dampen = r.dampening;
     s.rsm.size = r.rsm_size;
     Some(s)
+}
+
+/// A frame size `WIDTHxHEIGHT` (also `×` or `X`), each 1..=16384: the grammar of every
+/// command's `--size` and of the examples' size arguments; the error says what is wrong.
+pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s
+        .split_once(['x', 'X', '×'])
+        .ok_or_else(|| format!("'{s}' is not WIDTHxHEIGHT (e.g. 1280x720)"))?;
+    let p = |v: &str| -> Result<u32, String> {
+        match v.trim().parse::<u32>() {
+            Ok(n) if (1..=16384).contains(&n) => Ok(n),
+            _ => Err(format!("'{v}' in '{s}' is not a size of 1 to 16384 pixels")),
+        }
+    };
+    Ok((p(w)?, p(h)?))
 }

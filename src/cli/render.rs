@@ -16,6 +16,8 @@ use std::time::Instant;
 use anyhow::{bail, Context};
 use clap::{Args, ValueEnum};
 
+/// The frame-size grammar of every command (`crate::renderer::parse_size`).
+pub use crate::renderer::parse_size;
 use crate::renderer::{FrameInputs, GpuRenderer, Renderer};
 use eyelight_gpu::GiSettings;
 use eyelight_hdr::{write_image, Calibration, HdrImage, WriteOptions};
@@ -133,20 +135,6 @@ impl RenderArgs {
             }
         }
     }
-}
-
-/// `WIDTHxHEIGHT`, each 1..=16384.
-pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
-    let (w, h) = s
-        .split_once(['x', 'X', '×'])
-        .ok_or_else(|| format!("'{s}' is not WIDTHxHEIGHT (e.g. 1280x720)"))?;
-    let p = |v: &str| -> Result<u32, String> {
-        match v.trim().parse::<u32>() {
-            Ok(n) if (1..=16384).contains(&n) => Ok(n),
-            _ => Err(format!("'{v}' in '{s}' is not a size of 1 to 16384 pixels")),
-        }
-    };
-    Ok((p(w)?, p(h)?))
 }
 
 pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {

@@ -531,5 +531,5 @@ pub fn adaptation_plot(title: &str, samples: &[PlotSample], step_ns: u64) -> cra
         stimulus.push((s.0.t_ns.saturating_add(step_ns), s.0.stimulus));
     }
     let plain: Vec<eyelight_adapt::Sample> = samples.iter().map(|s| s.0).collect();
-    crate::cli::adapt::samples_plot(title, &stimulus, &plain)
+    crate::plot::samples_plot(title, &stimulus, &plain)
 }

@@ -1,6 +1,9 @@
 //! `--lpv auto` (`eyelight render`) and `gi: Auto` (scenarios): the
 //! cheapest configuration on a scene's measured speed-against-error front
-//! within an error budget.
+//! within an error budget. With its parts, the library side of the LPV
+//! trade-off that `eyelight sweep` measures: [`config`], the grammar of
+//! configurations and the sets swept; [`metrics`], the error metrics of a
+//! frame against its reference and the Pareto front.
 //!
 //! **The fronts.** A front is the `sweep.csv` that `eyelight sweep` writes
 //! for a scene, committed as `assets/sweeps/<scene>.csv` (`<scene>` the
@@ -11,7 +14,7 @@
 //! wall clock of its timed frames), its error the mean of `hdr_rel_mse`
 //! (the HDR frame's relative MSE against the path tracer), as the sweep's
 //! own front; the front is recomputed from those means
-//! ([`crate::cli::sweep::pareto_front`]: no other configuration at most as
+//! ([`metrics::pareto_front`]: no other configuration at most as
 //! slow and at most as wrong, and better in one), so the file's `front`
 //! column is not trusted. A missing file, or one that is not such a table
 //! (a missing column, a number that does not parse or is negative or not
@@ -49,8 +52,12 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 
-use crate::cli::sweep::{pareto_front, Config};
+pub mod config;
+pub mod metrics;
+
+use config::Config;
 use eyelight_scene::scenario::{Gi, RendererSettings, Scenario};
+use metrics::pareto_front;
 
 /// The default budget `f`: give up at most 10 % of the error reduction
 /// the most accurate measured configuration achieves over `gi off`.
