@@ -15,6 +15,8 @@ pub mod world;
 pub use eyelight_adapt as adapt;
 pub use eyelight_color as color;
 pub use eyelight_gpu as gpu;
+pub use eyelight_gpu_core as gpu_core;
+pub use eyelight_gpu_visual as gpu_visual;
 pub use eyelight_hdr as hdr;
 pub use eyelight_scene as scene;
 pub use eyelight_tonemap as tonemap;

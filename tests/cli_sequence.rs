@@ -389,7 +389,7 @@ fn gpu_gives_the_cpu_frames_and_state_and_refuses_what_it_lacks() {
             );
         }
     }
-    // Every operator has GPU passes (systems/gpu/tests/visual.rs checks
+    // Every operator has GPU passes (systems/gpu-visual/tests/visual.rs checks
     // GPU_OPERATORS against OPERATORS), so no operator is refused by name;
     // what the GPU path refuses is frames it cannot map.
     let dir = common::tmp("cli-sequence", "gpu-refused");

@@ -421,7 +421,7 @@ fn gpu_gives_the_cpu_display_values_for_every_operator() {
     // the command line: every GPU operator at its defaults, and one with
     // options and colour settings.
     let input = synthetic_input();
-    let mut cases: Vec<Vec<&str>> = eyelight_gpu::visual::GPU_OPERATORS
+    let mut cases: Vec<Vec<&str>> = eyelight_gpu_visual::GPU_OPERATORS
         .iter()
         .map(|op| vec!["--op", op])
         .collect();
@@ -446,13 +446,13 @@ fn gpu_gives_the_cpu_display_values_for_every_operator() {
             .flat_map(|(a, b)| (0..3).map(move |c| (a[c] - b[c]).abs()))
             .fold(0.0f32, f32::max);
         // The local operators' largest stated tolerance is 1e-3
-        // (systems/gpu/tests/visual_local.rs), the global ones' 1e-4.
-        let local = eyelight_gpu::visual::LOCAL_OPERATORS.contains(&case[1]);
+        // (systems/gpu-visual/tests/visual_local.rs), the global ones' 1e-4.
+        let local = eyelight_gpu_visual::LOCAL_OPERATORS.contains(&case[1]);
         let tol = if local { 1e-3 } else { 1e-4 };
         assert!(worst <= tol, "{case:?}: max abs display difference {worst}");
     }
     // Every operator runs on the GPU: nothing is left to refuse by name.
-    let mut all = eyelight_gpu::visual::GPU_OPERATORS.to_vec();
+    let mut all = eyelight_gpu_visual::GPU_OPERATORS.to_vec();
     all.sort_unstable();
     let mut cpu = eyelight_tonemap::OPERATORS.to_vec();
     cpu.sort_unstable();

@@ -15,12 +15,12 @@ fn a_static_scene_gives_identical_display_frames() {
     let scene = load_gltf(&scene_file, &LoadOptions::default())
         .unwrap()
         .scene;
-    for (model, op) in [
-        ("exponential", "reinhard"),
-        ("ledda", "naka-rushton"),
-        ("pattanaik", "naka-rushton"),
-        ("krawczyk", "reinhard"),
-    ] {
+    // Every model of `eyelight_adapt::MODELS`, each with an operator that reads it.
+    for &model in eyelight_adapt::MODELS {
+        let op = match model {
+            "ledda" | "pattanaik" => "naka-rushton",
+            _ => "reinhard",
+        };
         let text = format!(
             "(scene: {:?}, duration: 2.0, resolution: (16, 9), \
              stages: (adaptation: (model: {model:?}), tonemap: (operator: {op:?})))",

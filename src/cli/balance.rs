@@ -309,9 +309,9 @@ pub fn run(args: &BalanceArgs) -> anyhow::Result<ExitCode> {
     }
     let mut gpu = match args.gpu {
         true => {
-            let ctx = eyelight_gpu::GpuContext::new()?;
+            let ctx = eyelight_gpu_visual::GpuContext::new()?;
             let still =
-                eyelight_gpu::visual::StillBalance::new(&ctx, img.width, img.height, &img.pixels)
+                eyelight_gpu_visual::StillBalance::new(&ctx, img.width, img.height, &img.pixels)
                     .with_context(|| format!("{shown}: --gpu"))?;
             Some((ctx, still))
         }

@@ -137,11 +137,11 @@ pub fn run(args: &SequenceArgs) -> anyhow::Result<ExitCode> {
         Err(e) => return Ok(super::tonemap::refuse(e)),
     };
     let kind: ModelKind = args.model.parse()?;
-    if args.gpu && !eyelight_gpu::visual::GPU_OPERATORS.contains(&args.op.as_str()) {
+    if args.gpu && !eyelight_gpu_visual::GPU_OPERATORS.contains(&args.op.as_str()) {
         return Ok(super::tonemap::refuse(format!(
             "--gpu does not apply to --op {}: the GPU passes have {}",
             args.op,
-            eyelight_gpu::visual::GPU_OPERATORS.join(", ")
+            eyelight_gpu_visual::GPU_OPERATORS.join(", ")
         )));
     }
     let step = step_ns(args.hz).with_context(|| {
@@ -255,17 +255,17 @@ pub fn run(args: &SequenceArgs) -> anyhow::Result<ExitCode> {
     let mut gpu = match args.gpu {
         true => Some(GpuSequence::new(
             first,
-            eyelight_gpu::VisualSettings {
+            eyelight_gpu_visual::VisualSettings {
                 operator: args.op.clone(),
                 params: params.clone(),
                 pipeline: pipeline_options,
                 adaptation: None,
-                white_balance: estimator.map(|e| eyelight_gpu::WhiteBalanceSettings {
+                white_balance: estimator.map(|e| eyelight_gpu_visual::WhiteBalanceSettings {
                     estimator: e,
                     temporal: Some(TemporalParams::default()),
                     ..Default::default()
                 }),
-                encoding: eyelight_gpu::DisplayEncoding::Linear,
+                encoding: eyelight_gpu_visual::DisplayEncoding::Linear,
                 target_format: None,
             },
         )?),
@@ -394,25 +394,26 @@ pub fn run(args: &SequenceArgs) -> anyhow::Result<ExitCode> {
 /// unbalanced scene the stimulus is made of (as on the CPU, the models
 /// adapt to the scene, not to the balanced frame).
 struct GpuSequence {
-    ctx: eyelight_gpu::GpuContext,
-    visual: eyelight_gpu::VisualSystem,
-    stats: eyelight_gpu::LuminanceStatsPass,
-    wb: eyelight_gpu::visual::WhiteBalancePass,
-    scotopic_group: eyelight_gpu::wgpu::BindGroup,
+    ctx: eyelight_gpu_visual::GpuContext,
+    visual: eyelight_gpu_visual::VisualSystem,
+    stats: eyelight_gpu_visual::LuminanceStatsPass,
+    wb: eyelight_gpu_visual::WhiteBalancePass,
+    scotopic_group: eyelight_gpu_visual::wgpu::BindGroup,
     pixels: u32,
 }
 
 impl GpuSequence {
     fn new(
         first: &HdrImage,
-        settings: eyelight_gpu::VisualSettings,
+        settings: eyelight_gpu_visual::VisualSettings,
     ) -> anyhow::Result<GpuSequence> {
-        let ctx = eyelight_gpu::GpuContext::new()?;
+        let ctx = eyelight_gpu_visual::GpuContext::new()?;
         let (w, h) = (first.width, first.height);
-        let visual = eyelight_gpu::VisualSystem::new(&ctx.device, &ctx.queue, w, h, settings)?;
+        let visual =
+            eyelight_gpu_visual::VisualSystem::new(&ctx.device, &ctx.queue, w, h, settings)?;
         let pixels = w * h;
-        let stats = eyelight_gpu::LuminanceStatsPass::new(&ctx, pixels)?;
-        let mut wb = eyelight_gpu::visual::WhiteBalancePass::new(&ctx, pixels)?;
+        let stats = eyelight_gpu_visual::LuminanceStatsPass::new(&ctx, pixels)?;
+        let mut wb = eyelight_gpu_visual::WhiteBalancePass::new(&ctx, pixels)?;
         let scotopic_group = wb.bind(&ctx, stats.input());
         Ok(GpuSequence {
             ctx,

@@ -107,11 +107,11 @@ pub fn run(args: &TonemapArgs) -> anyhow::Result<ExitCode> {
         Ok(p) => p,
         Err(e) => return Ok(refuse(e)),
     };
-    if args.gpu && !eyelight_gpu::visual::GPU_OPERATORS.contains(&args.op.as_str()) {
+    if args.gpu && !eyelight_gpu_visual::GPU_OPERATORS.contains(&args.op.as_str()) {
         return Ok(refuse(format!(
             "--gpu does not apply to --op {}: the GPU passes have {}",
             args.op,
-            eyelight_gpu::visual::GPU_OPERATORS.join(", ")
+            eyelight_gpu_visual::GPU_OPERATORS.join(", ")
         )));
     }
     if args.depth.is_some() && !has_extension(&args.output, "png") {
@@ -223,7 +223,7 @@ fn cpu_map(
     Ok(out)
 }
 
-/// The GPU passes (`eyelight_gpu::map_image`); `Err(code)`: refused.
+/// The GPU passes (`eyelight_gpu_visual::map_image`); `Err(code)`: refused.
 fn gpu_map(
     args: &TonemapArgs,
     img: &HdrImage,
@@ -242,14 +242,14 @@ fn gpu_map(
             args.calibrate
         ))));
     }
-    let gpu = eyelight_gpu::GpuContext::new()?;
-    let settings = eyelight_gpu::VisualSettings {
+    let gpu = eyelight_gpu_visual::GpuContext::new()?;
+    let settings = eyelight_gpu_visual::VisualSettings {
         operator: args.op.clone(),
         params,
         pipeline: options,
         adaptation: None,
         white_balance: None,
-        encoding: eyelight_gpu::DisplayEncoding::Linear,
+        encoding: eyelight_gpu_visual::DisplayEncoding::Linear,
         target_format: None,
     };
     let runs = args.timing.unwrap_or(1).max(1);
@@ -257,7 +257,7 @@ fn gpu_map(
     let mut result = None;
     for _ in 0..runs {
         let t = Instant::now();
-        result = Some(eyelight_gpu::map_image(
+        result = Some(eyelight_gpu_visual::map_image(
             &gpu,
             img.width,
             img.height,

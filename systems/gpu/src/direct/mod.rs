@@ -12,7 +12,7 @@
 //! Per frame: one uniform write, writes of the light and shadow tables, one
 //! depth pass per shadow layer in use, one G-buffer pass, one dispatch. The frame stays on the device in
 //! [`DirectRenderer::hdr`] (the CPU image layout, ready for
-//! [`crate::LuminanceStatsPass`]-style passes) until read back.
+//! [`eyelight_gpu_core::LuminanceStatsPass`]-style passes) until read back.
 
 use crate::context::new_buffer;
 use crate::context::{GpuContext, GpuError};
@@ -33,8 +33,11 @@ use pipeline::{
 
 /// The G-buffer shader source.
 pub const GBUFFER_SHADER: &str = include_str!("gbuffer.wgsl");
-/// The shading shader source.
-pub const SHADE_SHADER: &str = include_str!("shade.wgsl");
+/// The G-buffer position reconstruction every pass reading the camera's G-buffer shares,
+/// appended to its source ([`SHADE_SHADER`], `lpv::LOOKUP_SHADER`, `rsm::CAMERA_SHADER`).
+pub const POSITION_SHADER: &str = include_str!("position.wgsl");
+/// The shading shader source (with [`POSITION_SHADER`]).
+pub const SHADE_SHADER: &str = concat!(include_str!("shade.wgsl"), include_str!("position.wgsl"));
 /// The most lights one frame may have.
 pub const MAX_LIGHTS: usize = 256;
 /// The shadow shader source.

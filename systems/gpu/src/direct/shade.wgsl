@@ -156,18 +156,10 @@ fn shade(@builtin(global_invocation_id) id: vec3<u32>) {
     var irr = vec3<f32>(0.0);
     if (m > 0u) {
         let depth = textureLoad(g_depth, px, 0);
-        let ndc = vec2<f32>(
-            (f32(id.x) + 0.5) / f32(w) * 2.0 - 1.0,
-            1.0 - (f32(id.y) + 0.5) / f32(h) * 2.0,
-        );
-        // Distance along the forward axis from the depth of the projection
-        // (depth = far (z − near) / ((far − near) z)), then along the ray:
-        // exact to the depth buffer's precision, no matrix inverse.
-        let near = view.forward.w;
-        let far = view.eye.w;
-        let z = far * near / (far - depth * (far - near));
-        let ray = view.forward.xyz + ndc.x * view.right.xyz + ndc.y * view.up.xyz;
-        let p = view.eye.xyz + z * ray;
+        // position.wgsl: from the depth along the ray, no matrix inverse.
+        let p = gbuffer_point(
+            view.eye, view.forward, view.right.xyz, view.up.xyz, view.size.xy, id.xy, depth,
+        ).p;
         let n = normalize(textureLoad(g_normal, px, 0).xyz);
         let albedo = textureLoad(g_albedo, px, 0).rgb;
         var e = vec3<f32>(0.0);

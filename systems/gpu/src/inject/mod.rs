@@ -38,8 +38,8 @@ use eyelight_lpv::Cascade;
 /// The injection shader.
 pub const INJECT_SHADER: &str = include_str!("inject.wgsl");
 
-/// Most cascades the injection handles.
-pub const MAX_CASCADES: usize = 8;
+/// Most cascades the injection handles (the volumes' own limit, [`crate::lpv::MAX_CASCADES`]).
+pub use crate::lpv::MAX_CASCADES;
 /// Most batches (texel ranges) per frame.
 pub const MAX_BATCHES: usize = 32;
 /// Units per blocking-potential unit in the geometry accumulators.

@@ -9,18 +9,21 @@
 //! (`tests/gi.rs` states the bound).
 
 use super::LpvPropagationPass;
+use super::MAX_CASCADES;
 use crate::context::new_buffer;
 use crate::context::{GpuContext, GpuError};
 use crate::direct::pipeline::{
     buffer_group, compute_pipeline, layouts, shader, storage_entry, texture_entry, uniform_entry,
 };
 use crate::direct::DirectRenderer;
-use crate::inject::MAX_CASCADES;
 use bytemuck::{Pod, Zeroable};
 use eyelight_lpv::{Cascade, LookupOptions};
 
-/// The lookup shader.
-pub const LOOKUP_SHADER: &str = include_str!("lookup.wgsl");
+/// The lookup shader (with the G-buffer position reconstruction, `direct::POSITION_SHADER`).
+pub const LOOKUP_SHADER: &str = concat!(
+    include_str!("lookup.wgsl"),
+    include_str!("../direct/position.wgsl")
+);
 
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]

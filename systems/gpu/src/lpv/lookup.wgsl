@@ -191,15 +191,10 @@ fn compose(@builtin(global_invocation_id) id: vec3<u32>) {
     var l = vec3<f32>(0.0);
     if (m > 0u) {
         let depth = textureLoad(g_depth, px, 0);
-        let ndc = vec2<f32>(
-            (f32(id.x) + 0.5) / f32(w) * 2.0 - 1.0,
-            1.0 - (f32(id.y) + 0.5) / f32(h) * 2.0,
-        );
-        let near = view.forward.w;
-        let far = view.eye.w;
-        let z = far * near / (far - depth * (far - near));
-        let ray = view.forward.xyz + ndc.x * view.right.xyz + ndc.y * view.up.xyz;
-        let p = view.eye.xyz + z * ray;
+        // direct/position.wgsl: the shading's reconstruction of the same pixel.
+        let p = gbuffer_point(
+            view.eye, view.forward, view.right.xyz, view.up.xyz, view.size.xy, id.xy, depth,
+        ).p;
         let n = normalize(textureLoad(g_normal, px, 0).xyz);
         let albedo = textureLoad(g_albedo, px, 0).rgb;
         let e = irradiance(p, n);

@@ -48,6 +48,9 @@ pub const PROPAGATE_SHADER: &str = include_str!("propagate.wgsl");
 
 /// Largest cells per axis a cascade may have (`12·N³` f32 = 96 MiB at 128).
 pub const MAX_RESOLUTION: u32 = 128;
+/// Most cascades the injection and the lookup handle (their shaders' fixed-size cascade
+/// tables).
+pub const MAX_CASCADES: usize = 8;
 
 /// Workgroup size of the propagation kernel in x and y (one z-slice row block per group).
 const GROUP: u32 = 8;

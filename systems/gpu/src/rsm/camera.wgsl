@@ -66,15 +66,13 @@ fn camera_surfels(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     let depth = textureLoad(g_depth, px, 0);
-    let ndc = vec2<f32>(
-        (f32(px.x) + 0.5) / f32(w) * 2.0 - 1.0,
-        1.0 - (f32(px.y) + 0.5) / f32(h) * 2.0,
+    // direct/position.wgsl: the shading's reconstruction of the block's centre pixel.
+    let g = gbuffer_point(
+        view.eye, view.forward, view.right.xyz, view.up.xyz, view.size.xy, vec2<u32>(px), depth,
     );
-    let near = view.forward.w;
-    let far = view.eye.w;
-    let z = far * near / (far - depth * (far - near));
-    let ray = view.forward.xyz + ndc.x * view.right.xyz + ndc.y * view.up.xyz;
-    let p = view.eye.xyz + z * ray;
+    let p = g.p;
+    let z = g.z;
+    let ray = g.ray;
     let n = normalize(textureLoad(g_normal, px, 0).xyz);
     let tx = length(view.right.xyz);
     let ty = length(view.up.xyz);

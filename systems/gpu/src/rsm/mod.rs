@@ -38,8 +38,12 @@ use glam::{Mat4, Vec3};
 
 /// The RSM packing shader.
 pub const PACK_SHADER: &str = include_str!("pack.wgsl");
-/// The camera-surfel shader.
-pub const CAMERA_SHADER: &str = include_str!("camera.wgsl");
+/// The camera-surfel shader (with the G-buffer position reconstruction,
+/// `direct::POSITION_SHADER`).
+pub const CAMERA_SHADER: &str = concat!(
+    include_str!("camera.wgsl"),
+    include_str!("../direct/position.wgsl")
+);
 
 /// f32 per texel record (`eyelight_lpv::RsmTexel`).
 pub const TEXEL_FLOATS: usize = 10;

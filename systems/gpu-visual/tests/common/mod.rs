@@ -3,7 +3,7 @@
 //! measure and the CPU pipeline that is the specification.
 #![allow(dead_code)] // each test binary uses its own subset
 
-use eyelight_gpu::{GpuContext, VisualSettings};
+use eyelight_gpu_visual::{GpuContext, VisualSettings};
 use eyelight_hdr::{read_image, ReadOptions};
 use eyelight_tonemap::{
     build, AdaptationLuminance, Frame, OperatorParams, Pipeline, PipelineOptions,

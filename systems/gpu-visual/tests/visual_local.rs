@@ -1,5 +1,5 @@
 //! Contract: the local tone-mapping operators on the GPU
-//! (`eyelight_gpu::visual::local`: `reinhard-local`, `durand`, `ledda`)
+//! (`eyelight_gpu_visual::local`: `reinhard-local`, `durand`, `ledda`)
 //! match `eyelight_tonemap::Pipeline`, the specification, on the committed
 //! photographs (point-sampled down to at most 256 px a side) and on hard
 //! inputs (black, NaN/±Inf, negative, denormal, ×1e20 outliers):
@@ -20,7 +20,7 @@
 //! Runs on the adapter the environment selects (lavapipe in CI); no adapter
 //! is a failure, not a skip.
 
-use eyelight_gpu::{map_image, VisualSettings, VisualSystem};
+use eyelight_gpu_visual::{map_image, VisualSettings, VisualSystem};
 use eyelight_tonemap::reinhard::Key;
 use eyelight_tonemap::{ColorOptions, Gamut, OperatorParams, PipelineOptions};
 
@@ -214,7 +214,7 @@ fn an_adapted_eye_gives_the_cpu_result_at_the_same_state() {
     for name in ["reinhard-local", "durand", "ledda"] {
         let params = OperatorParams::default();
         let s = VisualSettings {
-            adaptation: Some(eyelight_gpu::visual::ModelKind::Exponential),
+            adaptation: Some(eyelight_gpu_visual::ModelKind::Exponential),
             ..settings(name, &params, PipelineOptions::default())
         };
         let mut v = VisualSystem::new(&ctx.device, &ctx.queue, w as u32, h as u32, s).unwrap();

@@ -39,11 +39,11 @@
 
 use crate::context::new_buffer;
 use crate::context::{GpuContext, GpuError};
+use crate::local::LocalPass;
 use crate::stats::{GpuLuminanceStats, LuminanceStatsPass};
-use crate::visual::local::LocalPass;
-use crate::visual::tonemap::{DisplayEncoding, GpuOperator, ToneMapPass};
-use crate::visual::whitebalance::WhiteBalancePass;
-use crate::visual::Slot;
+use crate::tonemap::{DisplayEncoding, GpuOperator, ToneMapPass};
+use crate::whitebalance::WhiteBalancePass;
+use crate::Slot;
 use eyelight_adapt::{Adapter, ModelKind, Readout, Stimulus};
 use eyelight_color::{ChromaticAdaptation, Mat3f, Xy};
 use eyelight_tonemap::{
@@ -230,7 +230,7 @@ impl VisualSystem {
             )));
         }
         if let Some(wb) = &settings.white_balance {
-            if !crate::visual::whitebalance::supported(&wb.estimator) {
+            if !crate::whitebalance::supported(&wb.estimator) {
                 return Err(unsupported(format!(
                     "white-balance estimator '{}' does not run on the GPU",
                     wb.estimator.name()
@@ -249,7 +249,7 @@ impl VisualSystem {
         let stats = LuminanceStatsPass::new(&gpu, pixels)?;
         let mut wb = WhiteBalancePass::new(&gpu, pixels)?;
         if let Some(s) = &settings.white_balance {
-            if crate::visual::whitebalance::filtered(&s.estimator) {
+            if crate::whitebalance::filtered(&s.estimator) {
                 wb.enable_filters(&gpu)?;
             }
         }

@@ -23,7 +23,7 @@ use super::bilateral::{
 };
 use super::{grid_buffers, luminance_weights, module, pipeline_layout, storage, uniform};
 use crate::context::{GpuContext, GpuError};
-use crate::visual::{bind_buffers, compute_pipeline, layout, Slot};
+use crate::{bind_buffers, compute_pipeline, layout, Slot};
 
 /// The shader of the log images and the receptor model.
 pub const SHADER: &str = include_str!("ledda.wgsl");
@@ -199,7 +199,7 @@ impl LeddaGpu {
         };
         gpu.queue
             .write_buffer(&self.uniform, 0, bytemuck::bytes_of(&p));
-        let (gx, gy) = crate::visual::tonemap::grid(self.pixels);
+        let (gx, gy) = crate::tonemap::grid(self.pixels);
         let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some("ledda"),
             timestamp_writes: None,

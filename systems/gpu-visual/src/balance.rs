@@ -12,8 +12,8 @@
 
 use crate::context::{GpuContext, GpuError};
 use crate::stats::LuminanceStatsPass;
-use crate::visual::tonemap::ToneMapPass;
-use crate::visual::whitebalance::WhiteBalancePass;
+use crate::tonemap::ToneMapPass;
+use crate::whitebalance::WhiteBalancePass;
 use eyelight_color::Mat3f;
 use eyelight_whitebalance::{Estimate, EstimateOptions, Estimator};
 

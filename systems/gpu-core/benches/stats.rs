@@ -4,7 +4,7 @@
 //! skips it). Run: `cargo bench -p eyelight-gpu --bench stats`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use eyelight_gpu::{GpuContext, LuminanceStatsPass};
+use eyelight_gpu_core::{GpuContext, LuminanceStatsPass};
 use eyelight_hdr::{luminance_stats, StatsOptions};
 
 fn frame() -> Vec<[f32; 3]> {

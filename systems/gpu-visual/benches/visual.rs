@@ -10,9 +10,9 @@
 //! visual -- --bench`: the test profile, opt-level 2).
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use eyelight_gpu::visual::whitebalance::WhiteBalancePass;
-use eyelight_gpu::visual::{GpuOperator, LocalPass, ToneMapPass};
-use eyelight_gpu::{GpuContext, LuminanceStatsPass, VisualSettings, VisualSystem};
+use eyelight_gpu_visual::whitebalance::WhiteBalancePass;
+use eyelight_gpu_visual::{GpuContext, LuminanceStatsPass, VisualSettings, VisualSystem};
+use eyelight_gpu_visual::{GpuOperator, LocalPass, ToneMapPass};
 use eyelight_tonemap::{build, Frame, FrameContext, OperatorParams, Pipeline, PipelineOptions};
 use eyelight_whitebalance::{estimate, EstimateOptions, Estimator, ImageView, Scratch};
 
@@ -130,7 +130,7 @@ fn bench(c: &mut Criterion) {
         stats.encode(&ctx, enc, n, 1e-6).unwrap();
     });
     let s = stats.read(&ctx, n, 1e-6).unwrap();
-    let fs = eyelight_gpu::visual::host::frame_stats(&s);
+    let fs = eyelight_gpu_visual::host::frame_stats(&s);
     let fctx = FrameContext {
         adaptation: eyelight_tonemap::static_adaptation(&fs),
         stats: fs,
@@ -139,7 +139,7 @@ fn bench(c: &mut Criterion) {
     let params = OperatorParams::default();
     let mut out_cpu = vec![[0.0f32; 3]; px.len()];
     let f = Frame::new(W, H, &px).unwrap();
-    for name in eyelight_gpu::visual::GPU_OPERATORS {
+    for name in eyelight_gpu_visual::GPU_OPERATORS {
         let mut p = Pipeline::new(build(name, &params).unwrap(), PipelineOptions::default());
         g.bench_function(format!("cpu pipeline {name}"), |b| {
             b.iter(|| p.run(&f, None, &mut out_cpu))
@@ -172,7 +172,7 @@ fn bench(c: &mut Criterion) {
     // adaptation, Reinhard.
     let settings = VisualSettings {
         white_balance: Some(Default::default()),
-        adaptation: Some(eyelight_gpu::visual::ModelKind::Pattanaik),
+        adaptation: Some(eyelight_gpu_visual::ModelKind::Pattanaik),
         ..Default::default()
     };
     let mut v = VisualSystem::new(&ctx.device, &ctx.queue, W as u32, H as u32, settings).unwrap();
@@ -188,11 +188,11 @@ fn bench(c: &mut Criterion) {
     );
     // The same with the filtered grey-edge estimate (σ = 1, p = 6).
     let settings = VisualSettings {
-        white_balance: Some(eyelight_gpu::WhiteBalanceSettings {
+        white_balance: Some(eyelight_gpu_visual::WhiteBalanceSettings {
             estimator: Estimator::GreyEdge { p: 6.0, sigma: 1.0 },
             ..Default::default()
         }),
-        adaptation: Some(eyelight_gpu::visual::ModelKind::Pattanaik),
+        adaptation: Some(eyelight_gpu_visual::ModelKind::Pattanaik),
         ..Default::default()
     };
     let mut v = VisualSystem::new(&ctx.device, &ctx.queue, W as u32, H as u32, settings).unwrap();

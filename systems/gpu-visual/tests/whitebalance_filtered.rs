@@ -20,8 +20,8 @@
 //! Runs on the adapter the environment selects (lavapipe in CI); no adapter
 //! is a failure, not a skip.
 
-use eyelight_gpu::visual::whitebalance::WhiteBalancePass;
-use eyelight_gpu::{VisualSettings, VisualSystem, WhiteBalanceSettings};
+use eyelight_gpu_visual::whitebalance::WhiteBalancePass;
+use eyelight_gpu_visual::{VisualSettings, VisualSystem, WhiteBalanceSettings};
 use eyelight_whitebalance::{estimate, Estimate, EstimateOptions, Estimator, ImageView, Scratch};
 
 mod common;

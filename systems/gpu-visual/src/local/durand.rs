@@ -17,7 +17,7 @@ use super::bilateral::{
 };
 use super::{grid_buffers, luminance_weights, module, pipeline_layout, storage, uniform};
 use crate::context::{GpuContext, GpuError};
-use crate::visual::{bind_buffers, compute_pipeline, layout, Slot};
+use crate::{bind_buffers, compute_pipeline, layout, Slot};
 
 /// The shader of the log image and the compression.
 pub const SHADER: &str = include_str!("durand.wgsl");
@@ -133,7 +133,7 @@ impl DurandGpu {
         };
         gpu.queue
             .write_buffer(&self.params, 0, bytemuck::bytes_of(&p));
-        let (gx, gy) = crate::visual::tonemap::grid(self.pixels);
+        let (gx, gy) = crate::tonemap::grid(self.pixels);
         let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some("durand"),
             timestamp_writes: None,

@@ -15,7 +15,7 @@
 
 use bevy_ecs::prelude::*;
 
-use crate::visual::{VisualState, VisualSystem};
+use crate::{VisualState, VisualSystem};
 
 /// The visual system of the host's view.
 #[derive(Resource)]

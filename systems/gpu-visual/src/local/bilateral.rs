@@ -318,7 +318,7 @@ impl Bilateral {
                 pass.dispatch_workgroups(gx, gy, 1);
             }
             Method::Grid => {
-                let (rx, ry) = crate::visual::tonemap::grid(self.w * self.h);
+                let (rx, ry) = crate::tonemap::grid(self.w * self.h);
                 pass.set_pipeline(&p.range);
                 pass.dispatch_workgroups(rx, ry, 1);
                 pass.set_pipeline(&p.geometry);

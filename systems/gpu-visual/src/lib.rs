@@ -2,7 +2,10 @@
 //! matrix, tone mapping and display encoding as wgpu compute passes, driven
 //! by the same adaptation and white-balance state as the CPU crates
 //! (`eyelight-tonemap`, `eyelight-whitebalance`, `eyelight-adapt`), which
-//! stay the specification.
+//! stay the specification. The device, buffers, pipeline helpers and
+//! luminance statistics come from `eyelight-gpu-core`; the crate does not
+//! depend on the GI renderer (`eyelight-gpu`), so a host with its own
+//! renderer takes the visual system alone.
 //!
 //! - [`whitebalance`]: every illuminant estimator of
 //!   `eyelight-whitebalance` as deterministic reductions
@@ -26,6 +29,12 @@ pub mod local;
 pub mod tonemap;
 pub mod wb_filter;
 pub mod whitebalance;
+
+/// The device and statistics of the core crate, by the path the passes name them.
+pub(crate) use eyelight_gpu_core::{context, stats};
+pub use eyelight_gpu_core::{GpuContext, GpuError, GpuLuminanceStats, LuminanceStatsPass};
+/// The wgpu this crate is built on (for callers that encode its passes).
+pub use wgpu;
 
 pub use balance::StillBalance;
 /// The adaptation models a host picks from (`eyelight-adapt`).
@@ -84,25 +93,25 @@ pub(crate) fn layout_for(
 }
 
 /// A compute pipeline of `entry` in `module`, labelled with its entry
-/// point ([`crate::direct::pipeline::compute_pipeline`]).
+/// point ([`eyelight_gpu_core::pipeline::compute_pipeline`]).
 pub(crate) fn compute_pipeline(
     d: &wgpu::Device,
     layout: &wgpu::PipelineLayout,
     module: &wgpu::ShaderModule,
     entry: &str,
 ) -> wgpu::ComputePipeline {
-    crate::direct::pipeline::compute_pipeline(d, entry, layout, module, entry)
+    eyelight_gpu_core::pipeline::compute_pipeline(d, entry, layout, module, entry)
 }
 
 /// A bind group of whole buffers at bindings `0..buffers.len()`
-/// ([`crate::direct::pipeline::buffer_group`]).
+/// ([`eyelight_gpu_core::pipeline::buffer_group`]).
 pub(crate) fn bind_buffers(
     d: &wgpu::Device,
     layout: &wgpu::BindGroupLayout,
     label: &str,
     buffers: &[&wgpu::Buffer],
 ) -> wgpu::BindGroup {
-    crate::direct::pipeline::buffer_group(d, label, layout, buffers)
+    eyelight_gpu_core::pipeline::buffer_group(d, label, layout, buffers)
 }
 
 /// The little-endian u32 at word `i` of read-back bytes.
@@ -114,3 +123,18 @@ pub(crate) fn word(bytes: &[u8], i: usize) -> u32 {
         bytes[4 * i + 3],
     ])
 }
+
+/// Every WGSL source of the crate, by file name, for validation.
+pub const SHADERS: &[(&str, &str)] = &[
+    ("load.wgsl", host::LOAD_SHADER),
+    ("local/bilateral.wgsl", local::bilateral::SHADER),
+    ("local/durand.wgsl", local::durand::SHADER),
+    ("local/gaussian.wgsl", local::gaussian::SHADER),
+    ("local/ledda.wgsl", local::ledda::SHADER),
+    ("local/reinhard_local.wgsl", local::reinhard_local::SHADER),
+    ("prepare.wgsl", tonemap::PREPARE_SHADER),
+    ("present.wgsl", host::PRESENT_SHADER),
+    ("tonemap.wgsl", tonemap::SHADER),
+    ("wb_filter.wgsl", wb_filter::SHADER),
+    ("whitebalance.wgsl", whitebalance::SHADER),
+];

@@ -9,7 +9,7 @@
 //! Run: `cargo run -p eyelight-gpu --example embed -- [frames]` (default
 //! 240 frames at 30 Hz; lavapipe is enough).
 
-use eyelight_gpu::visual::{
+use eyelight_gpu_visual::{
     DisplayEncoding, ModelKind, VisualSettings, VisualSystem, WhiteBalanceSettings,
 };
 

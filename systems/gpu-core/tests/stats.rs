@@ -8,8 +8,8 @@
 //! identical bits. Runs on whatever adapter the environment selects (lavapipe
 //! in CI); no adapter is a failure, not a skip.
 
-use eyelight_gpu::stats::{GpuLuminanceStats, LuminanceStatsPass, PERCENTILES};
-use eyelight_gpu::GpuContext;
+use eyelight_gpu_core::stats::{GpuLuminanceStats, LuminanceStatsPass, PERCENTILES};
+use eyelight_gpu_core::GpuContext;
 use eyelight_hdr::{luminance_stats, read_image, LuminanceStats, ReadOptions, StatsOptions};
 use std::path::Path;
 

@@ -1,4 +1,4 @@
-//! Contract: the bevy_ecs integration (`eyelight_gpu::visual::ecs`, built
+//! Contract: the bevy_ecs integration (`eyelight_gpu_visual::ecs`, built
 //! for the crate's tests through its own `ecs` feature) runs the visual
 //! system's three steps in a host's schedule and leaves, frame after frame,
 //! the state a plain `VisualSystem::frame` call gives for the same frames
@@ -6,9 +6,9 @@
 //! the HUD resource, not a panic.
 
 use bevy_ecs::prelude::*;
-use eyelight_gpu::visual::ecs::{add_systems, GpuVisual, VisualDt, VisualHud, VisualTarget};
-use eyelight_gpu::visual::ModelKind;
-use eyelight_gpu::{GpuContext, VisualSettings, VisualSystem, WhiteBalanceSettings};
+use eyelight_gpu_visual::ecs::{add_systems, GpuVisual, VisualDt, VisualHud, VisualTarget};
+use eyelight_gpu_visual::ModelKind;
+use eyelight_gpu_visual::{GpuContext, VisualSettings, VisualSystem, WhiteBalanceSettings};
 
 fn frames() -> Vec<Vec<[f32; 3]>> {
     (0..4)

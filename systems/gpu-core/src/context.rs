@@ -208,9 +208,9 @@ impl GpuContext {
 }
 
 /// A buffer of `size` bytes for `usage`, not mapped at creation: the one
-/// descriptor every pass of this crate allocates its buffers with (once, at
+/// descriptor every pass of the GPU crates allocates its buffers with (once, at
 /// setup).
-pub(crate) fn new_buffer(
+pub fn new_buffer(
     device: &wgpu::Device,
     label: &str,
     size: u64,

@@ -1,4 +1,4 @@
-//! Contract: the visual system on the GPU (`eyelight_gpu::visual`) matches
+//! Contract: the visual system on the GPU (`eyelight_gpu_visual::visual`) matches
 //! the CPU crates, which are the specification, on the committed photographs
 //! (downscaled to keep the test fast) and on hard inputs (black, NaN/±Inf,
 //! negative, denormal, ×1e20 outliers):
@@ -24,9 +24,9 @@
 //! is a failure, not a skip.
 
 use eyelight_adapt::{Adapter, ModelKind, Stimulus};
-use eyelight_gpu::visual::whitebalance::WhiteBalancePass;
-use eyelight_gpu::visual::{GPU_OPERATORS, LOCAL_OPERATORS};
-use eyelight_gpu::{map_image, VisualSettings, VisualSystem, WhiteBalanceSettings};
+use eyelight_gpu_visual::whitebalance::WhiteBalancePass;
+use eyelight_gpu_visual::{map_image, VisualSettings, VisualSystem, WhiteBalanceSettings};
+use eyelight_gpu_visual::{GPU_OPERATORS, LOCAL_OPERATORS};
 use eyelight_tonemap::curves::AcesFit;
 use eyelight_tonemap::reinhard::{Key, White};
 use eyelight_tonemap::{ColorOptions, Gamut, OperatorParams, PipelineOptions};

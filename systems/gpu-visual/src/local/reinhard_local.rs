@@ -23,7 +23,7 @@ use wgpu::util::DeviceExt;
 use super::gaussian::{scratch_len, Blur, BlurBuffers, BlurPipelines};
 use super::{luminance_weights, module, pipeline_layout, storage, uniform};
 use crate::context::{GpuContext, GpuError};
-use crate::visual::{bind_buffers, compute_pipeline, layout, Slot};
+use crate::{bind_buffers, compute_pipeline, layout, Slot};
 
 /// The shader of the scale selection.
 pub const SHADER: &str = include_str!("reinhard_local.wgsl");
@@ -179,7 +179,7 @@ impl ReinhardLocalGpu {
         };
         gpu.queue
             .write_buffer(&self.frame, 0, bytemuck::bytes_of(&p));
-        let (gx, gy) = crate::visual::tonemap::grid(self.pixels);
+        let (gx, gy) = crate::tonemap::grid(self.pixels);
         let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some("reinhard-local"),
             timestamp_writes: None,
