@@ -547,47 +547,6 @@ impl Plot {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn nice_ticks_are_round_numbers_inside_the_range() {
-        assert_eq!(
-            nice_ticks(0.0, 10.0, 5),
-            vec![0.0, 2.0, 4.0, 6.0, 8.0, 10.0]
-        );
-        assert_eq!(nice_ticks(-3.2, 1.1, 5), vec![-3.0, -2.0, -1.0, 0.0, 1.0]);
-        assert_eq!(tick_label(-0.0, 1.0), "0");
-        assert_eq!(tick_label(0.5, 0.5), "0.5");
-    }
-
-    #[test]
-    fn the_same_plot_gives_the_same_bytes() {
-        let p = Plot {
-            width: 320,
-            height: 200,
-            title: "T".into(),
-            x_label: "x".into(),
-            y_label: "y".into(),
-            x_range: None,
-            y_range: None,
-            series: vec![Series {
-                label: "a".into(),
-                color: [200, 0, 0],
-                dashed: true,
-                points: (0..50)
-                    .map(|i| (i as f64, (i as f64 * 0.3).sin()))
-                    .collect(),
-            }],
-            bands: vec![],
-        };
-        let (a, b) = (p.render(), p.render());
-        assert_eq!(a.pixels, b.pixels);
-        assert!(a.pixels.chunks(3).any(|c| c == [200, 0, 0]));
-    }
-}
-
 /// Log10 luminance against time of recorded `samples`, with the stimulus
 /// drawn through the `(t_ns, cd/m²)` points `stimulus` (minutes beyond
 /// 10 min, seconds below).
@@ -650,5 +609,46 @@ pub fn samples_plot(title: &str, stimulus: &[(u64, f64)], samples: &[Sample]) ->
             },
         ],
         bands: vec![],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nice_ticks_are_round_numbers_inside_the_range() {
+        assert_eq!(
+            nice_ticks(0.0, 10.0, 5),
+            vec![0.0, 2.0, 4.0, 6.0, 8.0, 10.0]
+        );
+        assert_eq!(nice_ticks(-3.2, 1.1, 5), vec![-3.0, -2.0, -1.0, 0.0, 1.0]);
+        assert_eq!(tick_label(-0.0, 1.0), "0");
+        assert_eq!(tick_label(0.5, 0.5), "0.5");
+    }
+
+    #[test]
+    fn the_same_plot_gives_the_same_bytes() {
+        let p = Plot {
+            width: 320,
+            height: 200,
+            title: "T".into(),
+            x_label: "x".into(),
+            y_label: "y".into(),
+            x_range: None,
+            y_range: None,
+            series: vec![Series {
+                label: "a".into(),
+                color: [200, 0, 0],
+                dashed: true,
+                points: (0..50)
+                    .map(|i| (i as f64, (i as f64 * 0.3).sin()))
+                    .collect(),
+            }],
+            bands: vec![],
+        };
+        let (a, b) = (p.render(), p.render());
+        assert_eq!(a.pixels, b.pixels);
+        assert!(a.pixels.chunks(3).any(|c| c == [200, 0, 0]));
     }
 }
