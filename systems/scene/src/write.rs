@@ -4,7 +4,10 @@
 //! Deterministic bytes: the JSON is serialised from structs (field order
 //! fixed by the code, not by a map), floats by serde_json's shortest
 //! round-trip form, one buffer laid out object by object. Every attribute
-//! is f32 and every index u32, so every view is 4-byte aligned.
+//! is f32 and every index u32, so every view is 4-byte aligned. Base-colour
+//! textures are embedded as PNG data URIs, one image per textured material,
+//! encoded by the `image` crate's PNG encoder at its fixed default settings
+//! (the same bytes for the same texels with the locked crate version).
 
 use glam::{Mat3, Quat, Vec3};
 use serde::Serialize;
@@ -122,10 +125,27 @@ pub fn to_gltf(desc: &SceneDesc) -> String {
         });
     }
 
+    let mut images = Vec::new();
+    let mut textures = Vec::new();
     let materials = desc
         .materials
         .iter()
         .map(|m| {
+            let base_color_texture = m.texture.as_ref().map(|t| {
+                images.push(ImageJson {
+                    name: t.name.to_string(),
+                    uri: format!(
+                        "data:image/png;base64,{}",
+                        crate::base64::encode(&png_bytes(t))
+                    ),
+                });
+                textures.push(TextureJson {
+                    source: images.len() - 1,
+                });
+                TextureRef {
+                    index: textures.len() - 1,
+                }
+            });
             let peak = m.emission.iter().copied().fold(0.0f32, f32::max);
             let (factor, strength) = if peak > 1.0 {
                 (m.emission.map(|e| e / peak), Some(peak))
@@ -136,6 +156,7 @@ pub fn to_gltf(desc: &SceneDesc) -> String {
                 name: m.name.to_string(),
                 pbr_metallic_roughness: Pbr {
                     base_color_factor: [m.albedo[0], m.albedo[1], m.albedo[2], 1.0],
+                    base_color_texture,
                     metallic_factor: 0.0,
                     roughness_factor: 1.0,
                 },
@@ -176,6 +197,8 @@ pub fn to_gltf(desc: &SceneDesc) -> String {
         nodes,
         meshes,
         materials,
+        textures,
+        images,
         cameras,
         accessors,
         buffer_views: views,
@@ -190,6 +213,25 @@ pub fn to_gltf(desc: &SceneDesc) -> String {
     let mut text = serde_json::to_string_pretty(&root).expect("plain structs serialise");
     text.push('\n');
     text
+}
+
+/// A texture's texels as PNG (8-bit RGBA).
+fn png_bytes(t: &crate::build::TextureDesc) -> Vec<u8> {
+    use image::ImageEncoder;
+    assert_eq!(
+        t.rgba8.len(),
+        4 * t.width as usize * t.height as usize,
+        "texture {}: {}×{} needs {} bytes",
+        t.name,
+        t.width,
+        t.height,
+        4 * t.width * t.height
+    );
+    let mut out = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut out)
+        .write_image(&t.rgba8, t.width, t.height, image::ExtendedColorType::Rgba8)
+        .expect("an in-memory PNG of checked size encodes");
+    out
 }
 
 /// The rotation taking glTF's local −Z (the way lights and cameras point)
@@ -263,6 +305,10 @@ struct Root {
     nodes: Vec<Node>,
     meshes: Vec<MeshJson>,
     materials: Vec<MaterialJson>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    textures: Vec<TextureJson>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    images: Vec<ImageJson>,
     cameras: Vec<CameraJson>,
     accessors: Vec<Accessor>,
     buffer_views: Vec<BufferView>,
@@ -399,8 +445,26 @@ struct MaterialJson {
 #[serde(rename_all = "camelCase")]
 struct Pbr {
     base_color_factor: [f32; 4],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    base_color_texture: Option<TextureRef>,
     metallic_factor: f32,
     roughness_factor: f32,
+}
+
+#[derive(Serialize)]
+struct TextureRef {
+    index: usize,
+}
+
+#[derive(Serialize)]
+struct TextureJson {
+    source: usize,
+}
+
+#[derive(Serialize)]
+struct ImageJson {
+    name: String,
+    uri: String,
 }
 
 #[derive(Serialize)]

@@ -221,3 +221,28 @@ fn committed_files_load_from_disk() {
         assert_eq!(loaded.scene.triangle_count(), desc.triangle_count());
     }
 }
+
+#[test]
+fn textured_materials_load_back_texel_for_texel() {
+    let mut textured = 0;
+    for desc in build::all() {
+        let (scene, _) = load(&desc);
+        // The loader keeps the materials meshes use, in their order of use.
+        for m in &scene.materials {
+            let d = desc.materials.iter().find(|d| d.name == m.name).unwrap();
+            match (&d.texture, m.albedo_texture) {
+                (None, None) => {}
+                (Some(t), Some(i)) => {
+                    let got = &scene.textures[i];
+                    assert_eq!(got.name, t.name, "{}", d.name);
+                    assert_eq!((got.width, got.height), (t.width, t.height), "{}", d.name);
+                    assert!(got.rgba8 == t.rgba8, "{}: texels differ", d.name);
+                    assert_eq!(m.albedo, d.albedo, "{}: factor", d.name);
+                    textured += 1;
+                }
+                (want, got) => panic!("{}: texture {:?} loaded as {got:?}", d.name, want.is_some()),
+            }
+        }
+    }
+    assert!(textured >= 5, "{textured} textured materials");
+}

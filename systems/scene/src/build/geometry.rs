@@ -1,5 +1,6 @@
 //! Geometry helpers for the builders: quads and boxes with their faces
-//! turned toward a chosen side, pleated cloth, prisms.
+//! turned toward a chosen side, pleated cloth, prisms, arches, discs, and
+//! world-scaled texture coordinates.
 
 use glam::{Vec2, Vec3};
 
@@ -214,6 +215,156 @@ impl ObjectDesc {
                 };
                 self.indices.extend_from_slice(&tri);
             }
+        }
+        self
+    }
+
+    /// Texture coordinates from world position by box mapping, for the
+    /// vertices from `from` on: a vertex whose normal is mostly along x takes
+    /// (z, −y), along y (x, z), along z (x, −y), each over `metres` per
+    /// texture repeat (v runs down, glTF's texture convention, so a
+    /// texture's top row is up on a wall). Replaces the helpers' per-face
+    /// 0..1 coordinates, so a pattern keeps its size on every face.
+    pub fn box_uvs(&mut self, from: usize, metres: f32) -> &mut Self {
+        for i in from..self.positions.len() {
+            let p = self.positions[i] + self.translation;
+            let n = self.normals[i].abs();
+            let (u, v) = if n.x >= n.y && n.x >= n.z {
+                (p.z, -p.y)
+            } else if n.y >= n.z {
+                (p.x, p.z)
+            } else {
+                (p.x, -p.y)
+            };
+            self.uvs[i] = Vec2::new(u / metres, v / metres);
+        }
+        self
+    }
+
+    /// A wall pierced by a round arch, in the vertical plane through
+    /// `origin` spanned by the horizontal unit `along` and +Y, `thickness`
+    /// metres deep on the side `-front` (so the face at `origin` looks
+    /// toward `front`). In wall coordinates (s along `along` from `origin`,
+    /// y up from `origin`): the wall covers `s0..s1` from `y_spring` to
+    /// `y_top`, less a half-disc of `radius` centred at `(0, y_spring)`;
+    /// both faces, the arch's soffit (the intrados, a half-cylinder facing
+    /// its axis), the two ends and the top face are built, in `segments` steps of the
+    /// half circle. What carries it below the springing (columns, jambs) is
+    /// built apart. Needs `s0 ≤ −radius`, `s1 ≥ radius`, `y_top > y_spring +
+    /// radius`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn arch(
+        &mut self,
+        origin: Vec3,
+        along: Vec3,
+        front: Vec3,
+        (s0, s1): (f32, f32),
+        (y_spring, y_top): (f32, f32),
+        radius: f32,
+        thickness: f32,
+        segments: u32,
+    ) -> &mut Self {
+        let at = |s: f32, y: f32, depth: f32| origin + along * s + Vec3::Y * y - front * depth;
+        let height = y_top - y_spring;
+        // Angles of the arc's vertices, with the rectangle's two top
+        // corners' directions added so that every quad is convex.
+        let mut angles: Vec<f32> = (0..=segments)
+            .map(|i| i as f32 / segments as f32 * std::f32::consts::PI)
+            .collect();
+        for corner in [libm::atan2f(height, s1), libm::atan2f(height, s0)] {
+            if !angles.iter().any(|a| (a - corner).abs() < 1e-4) {
+                angles.push(corner);
+            }
+        }
+        angles.sort_by(f32::total_cmp);
+        let ray = |a: f32| {
+            let (sn, cs) = (libm::sinf(a), libm::cosf(a));
+            let mut t = f32::INFINITY;
+            if cs > 1e-6 {
+                t = t.min(s1 / cs);
+            } else if cs < -1e-6 {
+                t = t.min(s0 / cs);
+            }
+            if sn > 1e-6 {
+                t = t.min(height / sn);
+            }
+            let arc = (radius * cs, y_spring + radius * sn);
+            let edge = (t * cs, y_spring + t * sn);
+            (arc, edge)
+        };
+        for depth in [0.0, thickness] {
+            let toward = at(0.0, y_spring, depth) + front * if depth == 0.0 { 1.0 } else { -1.0 };
+            for w in angles.windows(2) {
+                let (a0, e0) = ray(w[0]);
+                let (a1, e1) = ray(w[1]);
+                self.quad_facing(
+                    [
+                        at(a0.0, a0.1, depth),
+                        at(a1.0, a1.1, depth),
+                        at(e1.0, e1.1, depth),
+                        at(e0.0, e0.1, depth),
+                    ],
+                    toward,
+                );
+            }
+        }
+        // The soffit, facing the arch's axis.
+        for i in 0..segments {
+            let a0 = i as f32 / segments as f32 * std::f32::consts::PI;
+            let a1 = (i + 1) as f32 / segments as f32 * std::f32::consts::PI;
+            let p = |a: f32, d: f32| at(radius * libm::cosf(a), y_spring + radius * libm::sinf(a), d);
+            self.quad_facing(
+                [p(a0, 0.0), p(a1, 0.0), p(a1, thickness), p(a0, thickness)],
+                at(0.0, y_spring, 0.5 * thickness),
+            );
+        }
+        // Ends.
+        for (s, out) in [(s0, -1.0f32), (s1, 1.0)] {
+            self.quad_facing(
+                [
+                    at(s, y_spring, 0.0),
+                    at(s, y_top, 0.0),
+                    at(s, y_top, thickness),
+                    at(s, y_spring, thickness),
+                ],
+                at(s + out, y_spring, 0.5 * thickness),
+            );
+        }
+        // Top.
+        self.quad_facing(
+            [
+                at(s0, y_top, 0.0),
+                at(s1, y_top, 0.0),
+                at(s1, y_top, thickness),
+                at(s0, y_top, thickness),
+            ],
+            at(0.0, y_top + 1.0, 0.5 * thickness),
+        );
+        self
+    }
+
+    /// A flat disc of `radius` centred at `centre`, facing `normal`, as a
+    /// fan of `segments` triangles.
+    pub fn disc(&mut self, centre: Vec3, normal: Vec3, radius: f32, segments: u32) -> &mut Self {
+        let n = normal.normalize();
+        let a = if n.y.abs() < 0.9 { Vec3::Y } else { Vec3::X };
+        let e1 = a.cross(n).normalize();
+        let e2 = n.cross(e1);
+        let start = self.positions.len() as u32;
+        self.positions.push(centre);
+        self.normals.push(n);
+        self.uvs.push(Vec2::new(0.5, 0.5));
+        for i in 0..segments {
+            let t = i as f32 / segments as f32 * std::f32::consts::TAU;
+            let (s, c) = (libm::sinf(t), libm::cosf(t));
+            self.positions.push(centre + (e1 * c + e2 * s) * radius);
+            self.normals.push(n);
+            self.uvs.push(Vec2::new(0.5 + 0.5 * c, 0.5 + 0.5 * s));
+        }
+        for i in 0..segments {
+            let (b, c) = (start + 1 + i, start + 1 + (i + 1) % segments);
+            // e1 × e2 = n: counter-clockwise seen from the front.
+            self.indices.extend_from_slice(&[start, b, c]);
         }
         self
     }

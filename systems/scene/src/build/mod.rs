@@ -7,11 +7,13 @@
 
 pub mod atrium;
 pub mod bedroom;
+pub mod cloister;
 pub mod cornell;
 pub mod corridor;
 pub mod geometry;
 pub mod orange_room;
 pub mod spectral;
+pub mod texture;
 
 use glam::{Vec2, Vec3};
 
@@ -51,8 +53,11 @@ impl SkyDesc {
 #[derive(Clone, Debug, PartialEq)]
 pub struct MaterialDesc {
     pub name: &'static str,
-    /// Diffuse albedo, linear Rec.709 in [0, 1].
+    /// Diffuse albedo, linear Rec.709 in [0, 1]; with a texture, the factor
+    /// its decoded texels are multiplied by (glTF's rule).
     pub albedo: [f32; 3],
+    /// Base-colour texture, written as an embedded PNG; `None`: none.
+    pub texture: Option<TextureDesc>,
     /// Emitted luminance per channel, cd/m² (see
     /// [`crate::model::Material::emission`]); zeros for none.
     pub emission: [f32; 3],
@@ -63,6 +68,17 @@ impl MaterialDesc {
         MaterialDesc {
             name,
             albedo,
+            texture: None,
+            emission: [0.0; 3],
+        }
+    }
+
+    /// A diffuse material whose albedo is the texture's (factor 1).
+    pub fn textured(name: &'static str, texture: TextureDesc) -> MaterialDesc {
+        MaterialDesc {
+            name,
+            albedo: [1.0; 3],
+            texture: Some(texture),
             emission: [0.0; 3],
         }
     }
@@ -78,9 +94,21 @@ impl MaterialDesc {
         MaterialDesc {
             name,
             albedo,
+            texture: None,
             emission: rgb.map(|c| (c * luminance) as f32),
         }
     }
+}
+
+/// A base-colour texture: RGBA, 8 bits, sRGB-encoded, top row first (the
+/// form [`crate::model::Texture`] loads back).
+#[derive(Clone, Debug, PartialEq)]
+pub struct TextureDesc {
+    pub name: &'static str,
+    pub width: u32,
+    pub height: u32,
+    /// `width · height · 4` bytes.
+    pub rgba8: Vec<u8>,
 }
 
 /// One mesh node: triangles in the node's frame, placed at `translation`
@@ -150,5 +178,6 @@ pub fn all() -> Vec<SceneDesc> {
         orange_room::build(),
         bedroom::build(),
         atrium::build(),
+        cloister::build(),
     ]
 }
