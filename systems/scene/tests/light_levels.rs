@@ -94,7 +94,7 @@ fn the_crypt_is_dim_and_the_cloister_is_bright() {
         .sum();
     let l_floor = mean_albedo_y(&s, "crypt_tiles") * e_floor / std::f64::consts::PI;
     let sunlit = |p: Vec3, n: Vec3, material: &str| {
-        let e: f64 = ["sun", "sky"]
+        let e: f64 = ["sun", "sky_east", "sky_north"]
             .iter()
             .map(|l| illuminance(&s.lights[s.light_index(l).unwrap()], p, n))
             .sum();
@@ -155,4 +155,30 @@ fn the_sun_disc_gives_the_suns_illuminance_where_the_walk_looks_at_it() {
     // A clear-sky blue: blue above green above red.
     let sky = s.sky.unwrap();
     assert!(sky[2] > sky[1] && sky[1] > sky[0], "{sky:?}");
+}
+
+#[test]
+fn the_cloister_sky_lights_give_what_a_uniform_sky_gives() {
+    // A uniform sky of luminance L: πL on an open horizontal surface,
+    // πL/2 on an open vertical one (half the sky, cosine-weighted).
+    let s = scene("cloister");
+    let sky: Vec<&Light> = s
+        .lights
+        .iter()
+        .filter(|l| l.stands_in_for.as_deref() == Some(eyelight_scene::SKY))
+        .collect();
+    assert_eq!(sky.len(), 2);
+    let l_sky = luminance(s.sky.unwrap().map(f64::from));
+    let e = |n: Vec3| -> f64 { sky.iter().map(|l| illuminance(l, Vec3::ZERO, n)).sum() };
+    let pi_l = std::f64::consts::PI * l_sky;
+    println!(
+        "sky {l_sky:.0} cd/m²: horizontal {:.0} lx (πL = {pi_l:.0}), walls facing +x {:.0} lx, −z {:.0} lx",
+        e(Vec3::Y),
+        e(Vec3::X),
+        e(Vec3::NEG_Z)
+    );
+    assert!((e(Vec3::Y) / pi_l - 1.0).abs() < 1e-3);
+    for n in [Vec3::X, Vec3::NEG_Z] {
+        assert!((e(n) / (0.5 * pi_l) - 1.0).abs() < 1e-3, "{n}");
+    }
 }

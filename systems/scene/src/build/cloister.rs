@@ -15,12 +15,17 @@
 //! sunlight at a high sun), 5500 K, 50° high, from behind the crypt and a
 //! little to the −x side, so the court's near wall throws a shadow about
 //! 7.5 m deep (9 m / tan 50°) over the doorway and the far wall, the +x
-//! arcade and the far half of the floor are sunlit. Sky: a directional
-//! light of 2·10⁴ lx from nearly straight above stands in for the sky (see
-//! the corridor scene for the figures), the sky seen is uniform at 2·10⁴/π
-//! cd/m² ([`super::corridor::SKY_LUMINANCE`]) in a clear-sky blue
-//! ([`SKY_COLOR`]). Lanterns: 40 cd each, 2700 K, 2.6 m over the crypt
-//! floor.
+//! arcade and the far half of the floor are sunlit. Sky: uniform, seen at
+//! 2·10⁴/π ≈ 6.4·10³ cd/m² ([`super::corridor::SKY_LUMINANCE`]) in a
+//! clear-sky blue ([`SKY_COLOR`]), lighting the scene through two
+//! directional lights that stand in for it, 45° high from +X and from −Z —
+//! the sides the sun does not reach. A uniform sky of luminance `L` gives
+//! an open horizontal surface `E_h = πL` and an open vertical one `πL/2`;
+//! two lights of `E_h/√2` at 45° give the floor `2·(E_h/√2)·sin 45° = E_h`
+//! and a wall facing either of them `(E_h/√2)·cos 45° = E_h/2`, as the sky
+//! does, where a single light from overhead would leave every shaded wall
+//! black ([`SKY_SIDE_LUX`]; `E_h` = 2·10⁴ lx as the corridor scene's sky).
+//! Lanterns: 40 cd each, 2700 K, 2.6 m over the crypt floor.
 //!
 //! The sun disc is geometry: an emissive disc [`SUN_DISTANCE`] m from the
 //! point [`SUN_VIEWPOINT`] in the court, in the sun's direction, facing that
@@ -48,7 +53,10 @@ use crate::model::LightKind;
 /// (correlated colour temperatures of 10⁴-2.5·10⁴ K are measured, CIE
 /// 15:2004 daylight loci end at 25 000 K); this is bluer still, a blue a
 /// viewer reads as sky on a display.
-pub const SKY_COLOR: LightColor = LightColor::Rgb(0.36, 0.56, 1.0);
+pub const SKY_COLOR: LightColor = LightColor::Rgb(0.22, 0.42, 1.0);
+
+/// Each of the two sky lights, lx: `E_h / √2` (see the module doc).
+pub const SKY_SIDE_LUX: f32 = SKY_LUX / std::f32::consts::SQRT_2;
 
 /// The unit vector toward the sun: 50° high, 25° off +Z toward −X.
 pub fn toward_sun() -> Vec3 {
@@ -282,6 +290,17 @@ pub fn build() -> SceneDesc {
         true,
         &[0, 1, 2, 4, 5],
     );
+    // The crypt's outer shell, 0.6 m outside its walls and 0.8 m over its
+    // vault, facing out: with the inner faces it makes walls and a roof
+    // thick enough that the shadow maps' filtering and offsets let no
+    // sunlight leak in at the corners.
+    let mut shell = ObjectDesc::new("crypt_shell", STONE, Vec3::ZERO);
+    shell.aabb(
+        Vec3::new(-hw - 0.6, cf - 0.6, wz_out),
+        Vec3::new(hw + 0.6, ct + 0.8, 0.6),
+        false,
+        &[2, 4],
+    );
     let mut shafts = ObjectDesc::new("columns", MARBLE, Vec3::ZERO);
     let mut blocks = ObjectDesc::new("column_blocks", DRESSED, Vec3::ZERO);
     let mut arches = ObjectDesc::new("arches", STONE, Vec3::ZERO);
@@ -479,6 +498,7 @@ pub fn build() -> SceneDesc {
     // 0.3 m blocks), 2 m per tile repeat (0.5 m crypt tiles, 1 m paving).
     for (o, metres) in [
         (&mut crypt_walls, 2.4),
+        (&mut shell, 2.4),
         (&mut near_wall, 2.4),
         (&mut court_walls, 2.4),
         (&mut arches, 2.4),
@@ -497,6 +517,7 @@ pub fn build() -> SceneDesc {
 
     let mut objects = vec![
         crypt_walls,
+        shell,
         crypt_floor,
         vault,
         stairs,
@@ -521,6 +542,15 @@ pub fn build() -> SceneDesc {
         intensity: LANTERN_CD,
         stands_in_for: Some(object),
     };
+    let sky_light = |name, toward: Vec3| LightDesc {
+        name,
+        kind: LightKind::Directional,
+        position: Vec3::new(0.0, 30.0, -25.0),
+        direction: -toward,
+        color: SKY_COLOR,
+        intensity: SKY_SIDE_LUX,
+        stands_in_for: Some(crate::model::SKY),
+    };
     SceneDesc {
         name: "cloister",
         materials: materials(),
@@ -535,15 +565,8 @@ pub fn build() -> SceneDesc {
                 intensity: SUN_LUX,
                 stands_in_for: Some("sun_disc"),
             },
-            LightDesc {
-                name: "sky",
-                kind: LightKind::Directional,
-                position: Vec3::new(0.0, 30.0, -25.0),
-                direction: Vec3::new(0.1, -1.0, 0.05),
-                color: SKY_COLOR,
-                intensity: SKY_LUX,
-                stands_in_for: Some(crate::model::SKY),
-            },
+            sky_light("sky_east", Vec3::new(1.0, 1.0, 0.0)),
+            sky_light("sky_north", Vec3::new(0.0, 1.0, -1.0)),
             lamp("lantern_a", lantern_at[0], "lantern_a"),
             lamp("lantern_b", lantern_at[1], "lantern_b"),
         ],
