@@ -46,8 +46,9 @@ use crate::world::snapshot::{self, Dec, Enc};
 use crate::world::{self, visual, Walkthrough};
 use eyelight_hdr::{write_atomic, write_image, Calibration, HdrImage, WriteOptions};
 
-/// The default walkthrough: out of a dim corridor into a sunlit courtyard.
-pub const DEFAULT_SCENARIO: &str = "assets/scenarios/corridor.ron";
+/// The default walkthrough: up out of a lantern-lit crypt into a sunlit
+/// cloister and back down (see `docs/walkthrough.md`).
+pub const DEFAULT_SCENARIO: &str = "assets/scenarios/cloister.ron";
 
 /// The columns of `stats.csv`, all deterministic: tick, time (s, exact from
 /// ns), whether the tick follows a cut, the HDR frame's photopic and
@@ -93,7 +94,7 @@ the same settings, and across --snapshot-at/--resume); the stages' wall times go
 --resume takes the scenario, --ticks, --every, --size and --renderer from the snapshot."
 )]
 pub struct RunArgs {
-    /// The scenario (RON) [default: assets/scenarios/corridor.ron]. With
+    /// The scenario (RON) [default: assets/scenarios/cloister.ron]. With
     /// --resume: the snapshot's (given, it must be the same file, unchanged).
     pub scenario: Option<PathBuf>,
     /// Output directory, created if missing [default: out/run; with

@@ -572,8 +572,9 @@ pub fn build() -> SceneDesc {
         ],
         cameras: vec![CameraDesc {
             name: "camera",
-            position: Vec3::new(0.0, cf + 1.6, -1.0),
-            target: Vec3::new(0.0, 0.8, -14.0),
+            // In the court by the doorway, toward the sunlit far corner.
+            position: Vec3::new(-1.0, 1.6, -16.5),
+            target: Vec3::new(3.0, 2.5, -30.0),
             yfov: 60f32.to_radians(),
             aspect: 16.0 / 9.0,
         }],
