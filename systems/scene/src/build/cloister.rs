@@ -115,6 +115,7 @@ const DRESSED: usize = 6;
 const SUN_DISC: usize = 7;
 const LANTERN_A: usize = 8;
 const LANTERN_B: usize = 9;
+const SHELL: usize = 10;
 
 const LANTERN_CD: f32 = 40.0;
 const LANTERN_SIDE: f32 = 0.2;
@@ -189,6 +190,11 @@ fn materials() -> Vec<MaterialDesc> {
         ),
         lantern("lantern_a"),
         lantern("lantern_b"),
+        // The crypt's outer shell: never in view, and black, so that the
+        // LPV (whose cells are coarser than the crypt's walls are thick)
+        // gets no sun- or sky-lit surface right outside the walls to leak
+        // through them.
+        MaterialDesc::diffuse("crypt_shell", [0.0; 3]),
     ]
 }
 
@@ -293,8 +299,8 @@ pub fn build() -> SceneDesc {
     // The crypt's outer shell, 0.6 m outside its walls and 0.8 m over its
     // vault, facing out: with the inner faces it makes walls and a roof
     // thick enough that the shadow maps' filtering and offsets let no
-    // sunlight leak in at the corners.
-    let mut shell = ObjectDesc::new("crypt_shell", STONE, Vec3::ZERO);
+    // sunlight leak in at the corners. Black (see its material).
+    let mut shell = ObjectDesc::new("crypt_shell", SHELL, Vec3::ZERO);
     shell.aabb(
         Vec3::new(-hw - 0.6, cf - 0.6, wz_out),
         Vec3::new(hw + 0.6, ct + 0.8, 0.6),
@@ -498,7 +504,6 @@ pub fn build() -> SceneDesc {
     // 0.3 m blocks), 2 m per tile repeat (0.5 m crypt tiles, 1 m paving).
     for (o, metres) in [
         (&mut crypt_walls, 2.4),
-        (&mut shell, 2.4),
         (&mut near_wall, 2.4),
         (&mut court_walls, 2.4),
         (&mut arches, 2.4),
