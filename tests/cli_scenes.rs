@@ -15,7 +15,14 @@ fn scenes_writes_the_committed_files_and_check_passes() {
     let out = common::tmp("cli-scenes", "written");
     let o = common::eyelight(&["scenes", "--out", out.to_str().unwrap()]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let names = ["cornell", "corridor", "orange_room", "bedroom", "atrium", "cloister"];
+    let names = [
+        "cornell",
+        "corridor",
+        "orange_room",
+        "bedroom",
+        "atrium",
+        "cloister",
+    ];
     for n in names {
         let file = format!("{n}.gltf");
         let a = std::fs::read(out.join(&file)).unwrap();

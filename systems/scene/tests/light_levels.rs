@@ -144,7 +144,12 @@ fn the_sun_disc_gives_the_suns_illuminance_where_the_walk_looks_at_it() {
     let l = luminance(s.materials[disc.material].emission.map(f64::from));
     let e = l * omega;
     let centre = disc.positions[0] - eye;
-    let off = centre.normalize().dot(-sun.direction).min(1.0).acos().to_degrees();
+    let off = centre
+        .normalize()
+        .dot(-sun.direction)
+        .min(1.0)
+        .acos()
+        .to_degrees();
     println!(
         "sun disc: {l:.3e} cd/m² over {omega:.3e} sr = {e:.0} lx (sun light {} lx), \
          {off:.4}° off the sun's direction",

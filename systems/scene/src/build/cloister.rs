@@ -4,7 +4,7 @@
 //! columns carrying round arches, lit by two dim lanterns; at its far end a
 //! flight of six steps climbs to a round-arched doorway in the 0.8 m wall of
 //! a 20 m × 20 m courtyard open to the sky. The court has an arcade of
-//! columns and arches along each side under a covered walk, lawn beds and
+//! columns and arches along each side, open walks behind them, lawn beds and
 //! a fountain, and a sun disc in a blue sky.
 //!
 //! Materials are textured procedurally ([`super::texture`]): sandstone
@@ -331,11 +331,7 @@ pub fn build() -> SceneDesc {
     for k in 0..steps {
         let z = z_first - run * k as f32;
         let (y0, y1) = (cf + rise * k as f32, cf + rise * (k + 1) as f32);
-        let z_next = if k + 1 == steps {
-            wz_out
-        } else {
-            z - run
-        };
+        let z_next = if k + 1 == steps { wz_out } else { z - run };
         wall_z(&mut stairs, z, (-hw, hw), (y0, y1), 1.0);
         stairs.quad_facing(
             [
@@ -362,15 +358,51 @@ pub fn build() -> SceneDesc {
         12,
     );
     // Crypt side, beside the doorway, down to the crypt floor.
-    wall_z(&mut near_wall, wz_in, (-hw, -door_half), (cf, door_spring), 1.0);
-    wall_z(&mut near_wall, wz_in, (door_half, hw), (cf, door_spring), 1.0);
+    wall_z(
+        &mut near_wall,
+        wz_in,
+        (-hw, -door_half),
+        (cf, door_spring),
+        1.0,
+    );
+    wall_z(
+        &mut near_wall,
+        wz_in,
+        (door_half, hw),
+        (cf, door_spring),
+        1.0,
+    );
     // Court side beside the doorway and around the arch's panel.
     let c = COURT_HALF;
-    wall_z(&mut near_wall, wz_out, (-hw, -door_half), (0.0, door_spring), -1.0);
-    wall_z(&mut near_wall, wz_out, (door_half, hw), (0.0, door_spring), -1.0);
-    wall_z(&mut near_wall, wz_out, (-c, -hw), (0.0, COURT_WALL_TOP), -1.0);
+    wall_z(
+        &mut near_wall,
+        wz_out,
+        (-hw, -door_half),
+        (0.0, door_spring),
+        -1.0,
+    );
+    wall_z(
+        &mut near_wall,
+        wz_out,
+        (door_half, hw),
+        (0.0, door_spring),
+        -1.0,
+    );
+    wall_z(
+        &mut near_wall,
+        wz_out,
+        (-c, -hw),
+        (0.0, COURT_WALL_TOP),
+        -1.0,
+    );
     wall_z(&mut near_wall, wz_out, (hw, c), (0.0, COURT_WALL_TOP), -1.0);
-    wall_z(&mut near_wall, wz_out, (-hw, hw), (ct, COURT_WALL_TOP), -1.0);
+    wall_z(
+        &mut near_wall,
+        wz_out,
+        (-hw, hw),
+        (ct, COURT_WALL_TOP),
+        -1.0,
+    );
     // The doorway's jambs.
     for (x, facing) in [(-door_half, 1.0f32), (door_half, -1.0)] {
         near_wall.quad_facing(
@@ -420,11 +452,11 @@ pub fn build() -> SceneDesc {
         ],
         court_c,
     );
-    // Covered walks along both sides: an arcade at x = ±7 under a roof
-    // slab 4.4-4.7 m up reaching back to the side wall.
+    // Walks along both sides behind an arcade at x = ±7, its wall 4.4 m
+    // high, open to the sky: a roof over them would leave their insides
+    // black, lit by nothing the light setting's LPV carries that far.
     let zs: Vec<f32> = (0..5).map(|i| -17.0 - 4.2 * i as f32).collect();
-    let (spring, slab) = (2.6f32, 4.4f32);
-    let mut roofs = ObjectDesc::new("walk_roofs", DRESSED, Vec3::ZERO);
+    let (spring, arcade_top) = (2.6f32, 4.4f32);
     for side in [-1.0f32, 1.0] {
         arcade(
             &mut arches,
@@ -434,23 +466,16 @@ pub fn build() -> SceneDesc {
             0.0,
             &zs,
             spring,
-            slab,
+            arcade_top,
             0.5,
             0.25,
-        );
-        let (x_in, x_out) = (7.0 * side - 0.25 * side, c * side);
-        roofs.aabb(
-            Vec3::new(x_in.min(x_out), slab, COURT_FAR_Z),
-            Vec3::new(x_in.max(x_out), slab + 0.3, wz_out),
-            false,
-            &[if side < 0.0 { 0 } else { 1 }, 4, 5],
         );
         // The arcade's end piers run to the near and far walls.
         let (z_first, z_last) = (zs[0], zs[zs.len() - 1]);
         for (z0, z1) in [(wz_out, z_first), (z_last, COURT_FAR_Z)] {
             arches.aabb(
                 Vec3::new(7.0 * side - 0.25, 0.0, z1.min(z0)),
-                Vec3::new(7.0 * side + 0.25, slab, z1.max(z0)),
+                Vec3::new(7.0 * side + 0.25, arcade_top, z1.max(z0)),
                 false,
                 &[2, 3],
             );
@@ -476,7 +501,10 @@ pub fn build() -> SceneDesc {
     fountain.prism(centre + Vec3::Y * 1.3, 0.7, 0.15, 12);
 
     // --- Lanterns and the sun disc.
-    let lantern_at = [Vec3::new(0.0, cf + 2.6, -3.0), Vec3::new(0.0, cf + 2.6, -8.0)];
+    let lantern_at = [
+        Vec3::new(0.0, cf + 2.6, -3.0),
+        Vec3::new(0.0, cf + 2.6, -8.0),
+    ];
     let lanterns: Vec<ObjectDesc> = lantern_at
         .iter()
         .zip([("lantern_a", LANTERN_A), ("lantern_b", LANTERN_B)])
@@ -512,7 +540,6 @@ pub fn build() -> SceneDesc {
         (&mut vault, 2.0),
         (&mut stairs, 1.5),
         (&mut blocks, 1.0),
-        (&mut roofs, 2.0),
         (&mut lawn, 2.0),
         (&mut fountain, 1.5),
     ] {
@@ -532,7 +559,6 @@ pub fn build() -> SceneDesc {
         arches,
         shafts,
         blocks,
-        roofs,
         lawn,
         fountain,
         sun,

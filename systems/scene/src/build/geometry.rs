@@ -312,7 +312,8 @@ impl ObjectDesc {
         for i in 0..segments {
             let a0 = i as f32 / segments as f32 * std::f32::consts::PI;
             let a1 = (i + 1) as f32 / segments as f32 * std::f32::consts::PI;
-            let p = |a: f32, d: f32| at(radius * libm::cosf(a), y_spring + radius * libm::sinf(a), d);
+            let p =
+                |a: f32, d: f32| at(radius * libm::cosf(a), y_spring + radius * libm::sinf(a), d);
             self.quad_facing(
                 [p(a0, 0.0), p(a1, 0.0), p(a1, thickness), p(a0, thickness)],
                 at(0.0, y_spring, 0.5 * thickness),

@@ -25,7 +25,8 @@ pub fn hash(mut x: u32) -> u32 {
 
 /// A hash of a lattice point and a seed, as a number in [0, 1).
 pub fn hash01(x: u32, y: u32, seed: u32) -> f32 {
-    let h = hash(x.wrapping_mul(0x9e37_79b9) ^ hash(y.wrapping_add(seed.wrapping_mul(0x85eb_ca6b))));
+    let h =
+        hash(x.wrapping_mul(0x9e37_79b9) ^ hash(y.wrapping_add(seed.wrapping_mul(0x85eb_ca6b))));
     (h >> 8) as f32 / (1u32 << 24) as f32
 }
 
@@ -135,10 +136,7 @@ pub fn ashlar(
         let col = (u * per_course as f32 + shift).floor();
         let fu = u * per_course as f32 + shift - col;
         let fv = v * courses as f32 - row;
-        let (ju, jv) = (
-            joint * per_course as f32,
-            joint * courses as f32,
-        );
+        let (ju, jv) = (joint * per_course as f32, joint * courses as f32);
         if fu < ju || fv < jv {
             return mortar;
         }
@@ -186,7 +184,13 @@ pub fn tiles(
 /// column), each darker toward its middle (the groove sees less of the
 /// sky: albedo × (0.72 + 0.28·|cos|) across it — a baked occlusion, not a
 /// measured one), with faint vertical veining.
-pub fn fluted(name: &'static str, size: u32, flutes: u32, base: [f32; 3], seed: u32) -> TextureDesc {
+pub fn fluted(
+    name: &'static str,
+    size: u32,
+    flutes: u32,
+    base: [f32; 3],
+    seed: u32,
+) -> TextureDesc {
     from_fn(name, size, |u, v| {
         let phase = u * flutes as f32 * std::f32::consts::PI;
         let groove = 0.72 + 0.28 * libm::fabsf(libm::cosf(phase));
