@@ -53,7 +53,7 @@ fn every_committed_scenario_reads_and_fits_its_scene() {
         }
     }
     names.sort();
-    assert_eq!(names.len(), 5, "one scenario per scene: {names:?}");
+    assert_eq!(names.len(), 6, "one scenario per scene: {names:?}");
     for path in names {
         let s = Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"));
         let scene_path = s.scene_path(&path);
