@@ -19,6 +19,13 @@ use crate::error::LpvError;
 /// Largest `|camera / cell size|` accepted (2²⁴: beyond it f32 cannot hold every cell index).
 const MAX_CELL_COORD: f32 = 16_777_216.0;
 
+/// Smallest finest cell [`LpvConfig::fitted_cell_size`] gives: 2⁻⁹ m (about 2 mm, within the
+/// validated range's 10⁻³ m).
+pub const FITTED_MIN_CELL: f32 = 1.0 / 512.0;
+/// Largest finest cell [`LpvConfig::fitted_cell_size`] gives: 64 m (the 3 default cascades
+/// then hold a scene 3 km across).
+pub const FITTED_MAX_CELL: f32 = 64.0;
+
 /// Sizes of the cascade set.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LpvConfig {
@@ -83,6 +90,54 @@ impl LpvConfig {
         Ok(())
     }
 
+    /// The finest cell size fitted to a scene whose geometry lies in the box `lo..=hi` (m),
+    /// seen from `camera` (m): the smallest power of two of metres (2⁻⁹..=2⁶ m) with which
+    /// the coarsest cascade's interior — where VPLs are injected, [`Cascade::is_interior`] —
+    /// holds the whole box wherever the camera sits inside its finest cell,
+    ///
+    /// ```text
+    /// R = max over axes of max(hi − camera, camera − lo, 0)     (farthest geometry, Chebyshev)
+    /// s = 2^⌈log₂(R / ((N/2 − 3/2 − b) · 2^(C−1)))⌉
+    /// ```
+    ///
+    /// (`N` cells per axis, `C` cascades, `b` blend cells; the camera sits in grid cell `N/2`,
+    /// so the interior reaches at least `N/2 − 3/2 − b` cells of the coarsest level from it
+    /// on every side). Why this rule: a VPL outside every cascade's interior is dropped, so a
+    /// cell too small for the scene loses light (a 0.55 m box seen from 0.8 m in front
+    /// needs `R = 1.36 m`); a cell larger than needed spreads the light of the geometry near
+    /// the camera — the finest cascade, which covers what the camera sees closest — over
+    /// fewer cells than the scene allows (a fixed 0.25 m cell puts two cells across a 0.55 m
+    /// box). Rounding up to a power of two keeps every cell boundary on a binary grid of the
+    /// world (the same cells for every scene of a similar size) and errs on the side of
+    /// coverage. A box of zero extent (or a camera on it) gives the smallest size. Errors on
+    /// an invalid configuration or non-finite inputs.
+    pub fn fitted_cell_size(&self, lo: Vec3, hi: Vec3, camera: Vec3) -> Result<f32, LpvError> {
+        self.validate()?;
+        if !(lo.is_finite() && hi.is_finite() && camera.is_finite()) {
+            return Err(LpvError::InvalidCamera {
+                position: camera.to_array(),
+                reason: "the camera or the scene bounds are not finite",
+            });
+        }
+        let reach = (hi - camera).max(camera - lo).max(Vec3::ZERO).max_element();
+        let cells = self.resolution as f32 / 2.0 - 1.5 - self.blend_cells;
+        let coarsest = (1u32 << (self.cascades - 1)) as f32;
+        let need = reach / (cells.max(0.5) * coarsest);
+        let mut s = FITTED_MIN_CELL;
+        while s < need && s < FITTED_MAX_CELL {
+            s *= 2.0;
+        }
+        Ok(s)
+    }
+
+    /// This configuration with [`Self::fitted_cell_size`] as its finest cell size.
+    pub fn fitted(self, lo: Vec3, hi: Vec3, camera: Vec3) -> Result<LpvConfig, LpvError> {
+        Ok(LpvConfig {
+            finest_cell_size: self.fitted_cell_size(lo, hi, camera)?,
+            ..self
+        })
+    }
+
     /// Cell size of level `level` in metres: `finest_cell_size · 2^level` (exact in f32).
     pub fn cell_size(&self, level: u32) -> f32 {
         self.finest_cell_size * (1u32 << level) as f32
@@ -111,6 +166,9 @@ pub struct Cascade {
     pub origin_cell: IVec3,
     /// Lookup fade width in cells (see [`LpvConfig::blend_cells`]).
     pub blend_cells: f32,
+    /// The camera the cascade was snapped around, m, unsnapped: the centre of the blending
+    /// regions ([`Cascade::weight`], [`Cascade::injection_weight`]).
+    pub camera: Vec3,
 }
 
 impl Cascade {
@@ -144,6 +202,7 @@ impl Cascade {
             resolution: config.resolution,
             origin_cell,
             blend_cells: config.blend_cells,
+            camera,
         })
     }
 
@@ -201,26 +260,64 @@ impl Cascade {
         lo.min(up)
     }
 
-    /// The weight of this cascade in a lookup at `p`: `clamp(inset / blend_cells, 0, 1)` (a
-    /// step at the border when `blend_cells` is 0; 0 for a non-finite `p`). The indirect term
-    /// sums every cascade's irradiance times its weight (see [`crate::lookup`]).
+    /// Distance from the camera to `p` in cells of this cascade, along the axis where it is
+    /// largest: `‖p − camera‖∞ / s` (NaN for a non-finite `p`).
+    pub fn reach(&self, p: Vec3) -> f32 {
+        (p - self.camera).abs().max_element() / self.cell_size
+    }
+
+    /// Reach (cells) up to which a lookup reads this cascade at full weight:
+    /// `N/2 − 3/2 − blend_cells`. The camera lies in grid cell `N/2` (offset `f ∈ [0, 1)`
+    /// within it), so a point within `N/2 − 3/2` cells of it lies inside the box of cell
+    /// centres on every axis: the whole blending region is inside the grid wherever the
+    /// camera sits in its cell.
+    pub fn full_reach(&self) -> f32 {
+        self.resolution as f32 / 2.0 - 1.5 - self.blend_cells
+    }
+
+    /// The weight of this cascade in a lookup at `p`: 1 within [`Self::full_reach`] cells of
+    /// the camera, falling linearly to 0 over the next `blend_cells` cells
+    /// (`clamp((full_reach + b − reach(p)) / b, 0, 1)`; a step at `full_reach` when `b` is 0;
+    /// 0 for a non-finite `p`). The indirect term sums every cascade's irradiance times its
+    /// weight (see [`crate::lookup`]).
+    ///
+    /// The weight is centred on the camera itself, not on the snapped grid (Kaplanyan &
+    /// Dachsbacher 2010, §6 fade at the snapped grid's border): the grid moves in whole cells,
+    /// so a border-centred fade jumps by `1/b` when the camera crosses a cell boundary, and
+    /// the indirect light with it (7 % in the `motion` test for a 1 mm step across a 0.125 m
+    /// cell); centred on the camera it moves by the step alone.
     pub fn weight(&self, p: Vec3) -> f32 {
+        self.fade(p, self.full_reach())
+    }
+
+    /// The share of a VPL at `p` that this cascade takes of what the finer cascades left
+    /// (see [`crate::inject_vpls`]): 1 within `full_reach − blend_cells` cells of the camera,
+    /// falling linearly to 0 at [`Self::full_reach`] — the band where the lookup still reads
+    /// this cascade at full weight, so a VPL shared with the next coarser cascade is seen
+    /// whole. Centred on the camera for the reason [`Self::weight`] gives.
+    pub fn injection_weight(&self, p: Vec3) -> f32 {
+        self.fade(p, self.full_reach() - self.blend_cells)
+    }
+
+    /// `clamp((inner + b − reach(p)) / b, 0, 1)`, a step at `inner` for `b = 0`; 0 for a
+    /// non-finite `p`.
+    fn fade(&self, p: Vec3, inner: f32) -> f32 {
+        // (A min or max over components skips a NaN: test the point itself.)
         if !p.is_finite() {
             return 0.0;
         }
-        let d = self.inset(p);
-        if d.is_nan() || d < 0.0 {
-            return 0.0;
+        let d = self.reach(p);
+        let b = self.blend_cells;
+        if b <= 0.0 {
+            return if d <= inner { 1.0 } else { 0.0 };
         }
-        if self.blend_cells <= 0.0 {
-            return 1.0;
-        }
-        (d / self.blend_cells).min(1.0)
+        ((inner + b - d) / b).clamp(0.0, 1.0)
     }
 
-    /// Whether `p` lies where this cascade's weight is 1 (at least `blend_cells` cells inside
-    /// the box of cell centres): where VPLs are injected into it.
+    /// Whether `p` lies within [`Self::full_reach`] cells of the camera, where the lookup
+    /// reads this cascade at full weight: where the coarsest cascade takes VPLs (the finer
+    /// ones hand theirs on by [`Self::injection_weight`]).
     pub fn is_interior(&self, p: Vec3) -> bool {
-        p.is_finite() && self.inset(p) >= self.blend_cells
+        p.is_finite() && self.reach(p) <= self.full_reach()
     }
 }

@@ -158,14 +158,49 @@ fn footprint_level(cascades: &[Cascade], area: f32) -> usize {
         .unwrap_or(cascades.len().saturating_sub(1))
 }
 
-/// Injects RSM texels as VPLs (Kaplanyan & Dachsbacher 2010, §5.1). Each valid texel goes into
-/// exactly one cascade: from its footprint level ([`RsmTexel::area`]) upward, the first cascade
-/// whose interior (lookup weight 1, [`Cascade::is_interior`]) contains the shifted point
-/// `p + 0.5·s·n` (half a cell of that cascade along the normal, so the VPL does not light the
-/// surface it sits on through its own cell). It adds `(Φ/π)·cosLobe(n)` per colour to that cell.
+/// The cascades a VPL or source at `p` goes into, from level `start` on, and the share of its
+/// flux each takes: each cascade takes [`Cascade::injection_weight`]`(p)` of what the finer
+/// ones left, the coarsest whatever is left while `p` is in its interior
+/// ([`Cascade::is_interior`]), so the shares sum to 1 (or to 0: the point is outside). Calls
+/// `f(level, share)` for each share > 0, finest first.
+fn shares(cascades: &[Cascade], start: usize, p: Vec3, mut f: impl FnMut(usize, f32)) {
+    let mut rest = 1.0f32;
+    let last = cascades.len().saturating_sub(1);
+    for (k, c) in cascades.iter().enumerate().skip(start) {
+        let w = if k == last {
+            if c.is_interior(p) {
+                1.0
+            } else {
+                0.0
+            }
+        } else {
+            c.injection_weight(p)
+        };
+        let share = if w >= 1.0 { rest } else { rest * w };
+        if share > 0.0 {
+            f(k, share);
+        }
+        rest -= share;
+        if rest <= 0.0 {
+            return;
+        }
+    }
+}
+
+/// Injects RSM texels as VPLs (Kaplanyan & Dachsbacher 2010, §5.1). Each valid texel starts
+/// at its footprint level ([`RsmTexel::area`]) and is shared between that cascade and the
+/// coarser ones by their injection weights around the camera ([`Cascade::injection_weight`]:
+/// the whole VPL goes into the first cascade while it is well inside it, and is handed on to
+/// the next coarser one gradually over a band of `blend_cells` cells, so that a camera move
+/// moves the hand-over by as much and no more). In cascade `k` its share `w` goes into the
+/// cell of the shifted point `p + 0.5·s_k·n` (half a cell of that cascade along the normal,
+/// so the VPL does not light the surface it sits on through its own cell), as
+/// `w·(Φ/π)·cosLobe(n)` per colour. The shares sum to 1, so the flux injected is the flux
+/// given; a VPL outside the coarsest cascade's interior is dropped.
 ///
-/// Texels are added in slice order, so each cell's sum has a fixed order (a GPU pass that bins
-/// texels by cell and sums each bin in texel order reproduces it bit for bit).
+/// The report counts each VPL once, in the first cascade it went into. Texels are added in
+/// slice order, so each cell's sum has a fixed order (a GPU pass that bins texels by cell and
+/// sums each bin in texel order reproduces it bit for bit).
 ///
 /// Errors when `volumes` do not match `cascades` (count or resolution).
 pub fn inject_vpls(
@@ -192,32 +227,32 @@ pub fn inject_vpls(
         };
         let p = Vec3::from_array(t.position);
         let start = footprint_level(cascades, t.area);
-        let target = (start..cascades.len()).find_map(|k| {
+        let lobe = sh::cosine_lobe(n);
+        let mut first = None;
+        shares(cascades, start, p, |k, share| {
             let c = &cascades[k];
             let q = p + n * (0.5 * c.cell_size);
-            if c.is_interior(q) {
-                c.cell_of(q).map(|cell| (k, c.cell_index(cell)))
-            } else {
-                None
+            let Some(cell) = c.cell_of(q).map(|cell| c.cell_index(cell)) else {
+                return;
+            };
+            for (colour, &phi) in t.flux.iter().enumerate() {
+                volumes[k].add_to_cell(colour, cell, sh::scale(lobe, share * phi * inv_pi));
             }
+            first.get_or_insert(k);
         });
-        let Some((k, cell)) = target else {
-            report.outside += 1;
-            continue;
-        };
-        let lobe = sh::cosine_lobe(n);
-        for (colour, &phi) in t.flux.iter().enumerate() {
-            volumes[k].add_to_cell(colour, cell, sh::scale(lobe, phi * inv_pi));
+        match first {
+            Some(k) => report.injected[k] += 1,
+            None => report.outside += 1,
         }
-        report.injected[k] += 1;
     }
     Ok(report)
 }
 
-/// Injects isotropic flux sources: each valid source goes into the finest cascade whose
-/// interior contains it, as `a₀ = Φ/(4π)·√(4π) = Φ/√(4π)` per colour (intensity `Φ/(4π)` cd in
-/// every direction; no shift, a point source has no surface). Sources are added in slice
-/// order. Errors when `volumes` do not match `cascades`.
+/// Injects isotropic flux sources: each valid source is shared between the cascades as a VPL
+/// is ([`inject_vpls`], from the finest), each share `w` as `a₀ = w·Φ/(4π)·√(4π) = w·Φ/√(4π)`
+/// per colour in the cell holding it (intensity `Φ/(4π)` cd in every direction; no shift, a
+/// point source has no surface). Sources are added in slice order. Errors when `volumes` do
+/// not match `cascades`.
 pub fn inject_flux_sources(
     cascades: &[Cascade],
     volumes: &mut [ShVolume],
@@ -234,21 +269,21 @@ pub fn inject_flux_sources(
             continue;
         }
         let p = Vec3::from_array(s.position);
-        let target = cascades.iter().enumerate().find_map(|(k, c)| {
-            if c.is_interior(p) {
-                c.cell_of(p).map(|cell| (k, c.cell_index(cell)))
-            } else {
-                None
+        let mut first = None;
+        shares(cascades, 0, p, |k, share| {
+            let c = &cascades[k];
+            let Some(cell) = c.cell_of(p).map(|cell| c.cell_index(cell)) else {
+                return;
+            };
+            for (colour, &phi) in s.flux.iter().enumerate() {
+                volumes[k].add_to_cell(colour, cell, [share * phi / sh::SQRT_4PI, 0.0, 0.0, 0.0]);
             }
+            first.get_or_insert(k);
         });
-        let Some((k, cell)) = target else {
-            report.outside += 1;
-            continue;
-        };
-        for (colour, &phi) in s.flux.iter().enumerate() {
-            volumes[k].add_to_cell(colour, cell, [phi / sh::SQRT_4PI, 0.0, 0.0, 0.0]);
+        match first {
+            Some(k) => report.injected[k] += 1,
+            None => report.outside += 1,
         }
-        report.injected[k] += 1;
     }
     Ok(report)
 }

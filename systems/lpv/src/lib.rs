@@ -39,6 +39,7 @@ pub mod inject;
 pub mod lookup;
 pub mod propagate;
 pub mod sh;
+pub mod surface;
 pub mod synthetic;
 pub mod volume;
 
@@ -50,6 +51,7 @@ pub use inject::{
 };
 pub use lookup::{cascade_irradiance, eye_irradiance, indirect_irradiance, sample, LookupOptions};
 pub use propagate::{propagate, propagate_step, FaceBlocking, PropagationOptions, Propagator};
+pub use surface::{sample_triangles, SurfaceSamples};
 pub use volume::{GeometryVolume, ShVolume};
 
 use glam::Vec3;

@@ -1,6 +1,6 @@
 //! Cascade selection and blending, and where a VPL goes (Kaplanyan & Dachsbacher, I3D 2010,
-//! §5.1 and §6): a cascade's lookup weight is 1 inside, falls linearly to 0 over `blend_cells`
-//! cells at its border and is 0 outside; every VPL lands in exactly one cascade, so the flux
+//! §5.1 and §6): a cascade's lookup weight is 1 near the camera, falls linearly to 0 over
+//! `blend_cells` cells and is 0 beyond; every VPL lands in exactly one cascade, so the flux
 //! injected over all cascades is the flux given (`(Φ/π)·cosLobe` integrates to Φ); a VPL is
 //! shifted half a cell of its cascade along its normal; the cascade picked follows the texel's
 //! footprint; and the indirect term is continuous where the finest cascade fades out.
@@ -14,15 +14,21 @@ use glam::Vec3;
 #[test]
 fn a_cascade_weight_fades_linearly_over_the_blend_band() {
     let c = LpvConfig::default().cascades_around(Vec3::ZERO).unwrap()[0];
-    // Finest cascade: 0.25 m cells, origin cell −16: cell centres from −3.875 to 3.875 m.
+    // Finest cascade: 0.25 m cells around the camera at the origin: weight 1 within
+    // N/2 − 3/2 − 2 = 12.5 cells (3.125 m), 0 from 14.5 cells (3.625 m) on.
     let w = |x: f32| c.weight(Vec3::new(x, 0.1, 0.1));
     assert_eq!(w(0.0), 1.0);
-    assert_eq!(w(-3.375), 1.0); // exactly blend_cells = 2 cells inside the centres
-    assert!((w(-3.625) - 0.5).abs() < 1e-6); // one cell inside
-    assert_eq!(w(-3.875), 0.0); // on the outermost centre
+    assert_eq!(w(-3.125), 1.0);
+    assert!((w(-3.375) - 0.5).abs() < 1e-6);
+    assert_eq!(w(-3.625), 0.0);
     assert_eq!(w(-3.9), 0.0);
-    assert_eq!(w(3.875), 0.0);
-    assert!((w(3.75) - 0.25).abs() < 1e-5);
+    assert_eq!(w(3.625), 0.0);
+    assert!((w(3.5) - 0.25).abs() < 1e-5);
+    // The injection weight fades over the band inside it, 10.5 to 12.5 cells.
+    let v = |x: f32| c.injection_weight(Vec3::new(x, 0.1, 0.1));
+    assert_eq!(v(2.625), 1.0);
+    assert!((v(2.875) - 0.5).abs() < 1e-6);
+    assert_eq!(v(3.125), 0.0);
     assert_eq!(c.weight(Vec3::new(f32::NAN, 0.0, 0.0)), 0.0);
 }
 

@@ -54,15 +54,19 @@ fn the_volumes_match_the_committed_digest() {
     let lpv = build(&Scene::new());
     let d = digest_of(&lpv);
     println!("digest {d:#018x}, report {:?}", lpv.vpl_report);
-    // The camera at z = 0.55 puts the finest cascade's interior (2 cells inside its cell
-    // centres) at z ≥ −2.875 m: the floor's first texel row (z = −2.95) goes one level up.
-    assert_eq!(lpv.vpl_report.injected, vec![3540, 60, 0]);
+    // The finest cascade takes a VPL whole within 10.5 cells (2.625 m, ‖p − camera‖∞) of the
+    // camera (0.3, 1.6, 0.55) and hands it on to the next over the following 2 cells
+    // (`Cascade::injection_weight`); the report counts a VPL in the first cascade it entered:
+    // the floor texels beyond 2.625 m along x or z start one level up.
+    assert_eq!(lpv.vpl_report.injected, vec![3248, 352, 0]);
     assert_eq!(d, GOLDEN);
 }
 
-/// Recorded on the project's 2-core VM (x86-64), 2026-12-15; IEEE f32 arithmetic without FMA
+/// Recorded on the project's 2-core VM (x86-64), 2026-12-21; IEEE f32 arithmetic without FMA
 /// contraction and no transcendental on this path, so any conforming platform gives it.
-const GOLDEN: u64 = 0xcc77_e753_1ac9_3584;
+/// Re-minted when the cascade blending moved from the snapped grid's border to the camera
+/// itself (VPLs are now shared between two cascades over a band; 0xcc77_e753_1ac9_3584 before).
+const GOLDEN: u64 = 0x2b8b_bb54_6f26_1e29;
 
 #[test]
 fn a_reused_propagator_gives_the_bits_of_a_fresh_propagation() {
