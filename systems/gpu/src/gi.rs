@@ -22,6 +22,8 @@
 use crate::context::{GpuContext, GpuError};
 use crate::direct::{DirectRenderer, FrameReport, SceneBuffers};
 use crate::frame::Light;
+use crate::frame::SceneData;
+use crate::inject::samples::SurfaceSamplePass;
 use crate::inject::{Batch, InjectBinding, InjectCounts, LpvInjectPass};
 use crate::lpv::{LpvLookupPass, LpvPropagationPass};
 use crate::rsm::{RsmBinding, RsmPass, RsmSettings};
@@ -38,8 +40,14 @@ pub struct GiSettings {
     pub lookup: LookupOptions,
     /// RSM budget.
     pub rsm: RsmSettings,
-    /// Use the camera's G-buffer as geometry and emitter samples (default true).
+    /// Use the camera's G-buffer as geometry and emitter samples (default true), unless
+    /// surface samples replace it ([`GiPasses::set_surface_samples`]).
     pub camera_surfels: bool,
+    /// Whether the renderer should give the passes the scene's surface samples
+    /// ([`GiPasses::set_surface_samples`]: a geometry volume that does not move with the
+    /// camera); default true. The passes themselves start without them: the caller that
+    /// holds the scene's triangles calls that method.
+    pub surface_samples: bool,
     /// Propagate only the cascades something was injected into (default true; exact: an
     /// empty cascade propagates to zeros). Costs one wait for the injection's counters.
     pub skip_empty: bool,
@@ -57,6 +65,7 @@ impl Default for GiSettings {
             lookup: LookupOptions::default(),
             rsm: RsmSettings::default(),
             camera_surfels: true,
+            surface_samples: true,
             skip_empty: true,
             skip_static: true,
         }
@@ -82,6 +91,11 @@ pub struct GiPasses {
     /// Lights without an RSM in the volumes now on the device (reported again by a skipped
     /// frame, whose indirect light they still lack).
     without_rsm: u32,
+    /// VPLs injected and outside every cascade in the volumes now on the device.
+    reused_vpls: (u32, u32),
+    /// The scene's surface samples ([`Self::set_surface_samples`]), which then replace the
+    /// RSMs and the camera surfels as the geometry views and the camera surfels as emitters.
+    samples: Option<SurfaceSamplePass>,
 }
 
 impl GiPasses {
@@ -132,7 +146,34 @@ impl GiPasses {
             injected_now: false,
             counts: None,
             without_rsm: 0,
+            reused_vpls: (0, 0),
+            samples: None,
         })
+    }
+
+    /// Samples the surfaces of `data` (the scene `scene` holds) in object space at half the
+    /// finest cell ([`SurfaceSamplePass`]) and makes them, moved by the object transforms
+    /// each frame, the only geometry view and the emitters' VPLs: the geometry volumes and the
+    /// emissive light then no longer depend on the camera (nor on which surfaces a light's
+    /// RSM sees), so a camera move within a cell changes no volume, and the RSMs and the
+    /// camera surfels only bring the lights' bounced VPLs. Returns the spacing used, m.
+    pub fn set_surface_samples(
+        &mut self,
+        ctx: &GpuContext,
+        scene: &SceneBuffers,
+        data: &SceneData,
+    ) -> Result<f32, GpuError> {
+        let spacing = 0.5 * self.settings.config.finest_cell_size;
+        let samples = SurfaceSamplePass::new(ctx, scene, data, spacing)?;
+        self.inject_binding = self.inject.bind(
+            ctx,
+            &[self.rsm.texels(), self.rsm.camera_texels(), samples.texels()],
+            &self.lpv,
+        )?;
+        let used = samples.spacing();
+        self.samples = Some(samples);
+        self.key.clear();
+        Ok(used)
     }
 
     /// The settings.
@@ -167,8 +208,11 @@ impl GiPasses {
             key.extend_from_slice(bytemuck::cast_slice(&c.origin_cell.to_array()));
             key.extend_from_slice(&c.cell_size.to_le_bytes());
             key.extend_from_slice(&c.resolution.to_le_bytes());
+            // The blending follows the camera itself (`Cascade::weight`).
+            key.extend_from_slice(bytemuck::cast_slice(&c.camera.to_array()));
         }
-        if self.settings.camera_surfels {
+        let camera_view = self.settings.camera_surfels && self.samples.is_none();
+        if camera_view {
             key.extend_from_slice(camera);
         }
         self.injected_now = false;
@@ -195,7 +239,7 @@ impl GiPasses {
                     first: first * texels,
                     count: layers * texels,
                     vpls: true,
-                    geometry: true,
+                    geometry: self.samples.is_none(),
                 });
                 let l = &lights[k];
                 let peak = l.intensity.iter().fold(0.0f32, |m, &v| m.max(v));
@@ -206,7 +250,16 @@ impl GiPasses {
                     bound += peak * side * side;
                 }
             }
-            if self.settings.camera_surfels {
+            if let Some(samples) = &self.samples {
+                samples.encode(&mut enc);
+                batches.push(Batch {
+                    source: 2,
+                    first: 0,
+                    count: samples.count(),
+                    vpls: self.emissive_flux > 0.0,
+                    geometry: true,
+                });
+            } else if camera_view {
                 self.rsm.encode_camera(&mut enc, &self.rsm_binding);
                 let (bw, bh) = self.rsm.camera_blocks();
                 batches.push(Batch {
@@ -257,13 +310,15 @@ impl GiPasses {
     }
 
     /// After the frame's submit: the injection's counts into `report` (VPLs, overflows), when
-    /// this frame injected.
+    /// this frame injected; on a frame that skipped injection, the VPL counts of the volumes
+    /// it looks up again (so a report never shows 0 VPLs for volumes that hold some).
     pub fn finish(
-        &self,
+        &mut self,
         ctx: &GpuContext,
         report: &mut FrameReport,
     ) -> Result<Option<InjectCounts>, GpuError> {
         if !self.injected_now {
+            (report.vpls, report.vpl_outside) = self.reused_vpls;
             return Ok(None);
         }
         let c = match &self.counts {
@@ -272,6 +327,7 @@ impl GiPasses {
         };
         report.vpls = c.vpls.iter().sum();
         report.vpl_outside = c.vpl_outside;
+        self.reused_vpls = (report.vpls, report.vpl_outside);
         report.vpl_overflow = c.vpl_overflow;
         report.geometry_overflow = c.geometry_overflow;
         Ok(Some(c))

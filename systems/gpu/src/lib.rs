@@ -64,6 +64,7 @@ pub const SHADERS: &[(&str, &str)] = &[
     ("illuminant/cube.wgsl", illuminant::CUBE_SHADER),
     ("illuminant/surface.wgsl", illuminant::SURFACE_SHADER),
     ("inject/inject.wgsl", inject::INJECT_SHADER),
+    ("inject/samples.wgsl", inject::samples::SAMPLES_SHADER),
     ("lpv/lookup.wgsl", lpv::LOOKUP_SHADER),
     ("lpv/propagate.wgsl", lpv::PROPAGATE_SHADER),
     ("rsm/camera.wgsl", rsm::CAMERA_SHADER),

@@ -9,7 +9,8 @@
 //! - **VPL injection** (`LpvInjectPass`) equals `eyelight_lpv::inject_vpls` on random texels
 //!   (invalid ones included) and on the RSM's own texels: the same counts per cascade, every
 //!   coefficient within `1e-5` × the cascade's largest |value| (fixed-point rounding and the
-//!   CPU's f32 sums); no overflow.
+//!   CPU's f32 sums) plus `2e-5` × one VPL's largest coefficient (the device's rounding of a
+//!   shared VPL's share); no overflow.
 //! - **Geometry injection** equals `eyelight_lpv::inject_geometry` over two views (merge by
 //!   the largest `a₀`), within `1e-5` × the largest |value| + `2⁻²²`.
 //! - **Lookup** (`LpvLookupPass`) equals `eyelight_lpv::indirect_irradiance` (dampening and
@@ -337,6 +338,18 @@ fn check_vpls(
     );
     assert_eq!(counts.vpl_outside as u64, report.outside, "{name}: outside");
     assert_eq!(counts.vpl_overflow, 0, "{name}: overflow");
+    // A VPL shared between two cascades takes a share `(inner + b − reach)/b` of its flux
+    // (`Cascade::injection_weight`): the device's division may round the reach (≤ 16 cells
+    // here) differently by a few ulps, `≤ 2⁻²³·16·8 ≈ 1.5·10⁻⁵` cells, which moves the share
+    // by as much over `b = 1` cell: at most `2·10⁻⁵` of one VPL's largest coefficient
+    // `Φ_max·c₁/π`.
+    let vpl_max = texels
+        .iter()
+        .flat_map(|t| t.flux)
+        .filter(|f| f.is_finite())
+        .fold(0.0f64, |m, f| m.max(f as f64))
+        * 1.0233267
+        / std::f64::consts::PI;
     for (k, (c, g)) in cpu.iter().zip(gpu).enumerate() {
         let scale = max_abs(c.as_slice());
         let mut worst = 0.0f64;
@@ -352,8 +365,8 @@ fn check_vpls(
             injected[k]
         );
         assert!(
-            worst <= 1e-5 * scale,
-            "{name}: cascade {k}: {worst} > 1e-5 × {scale}"
+            worst <= 1e-5 * scale + 2e-5 * vpl_max,
+            "{name}: cascade {k}: {worst} > 1e-5 × {scale} + 2e-5 × {vpl_max}"
         );
     }
 }
@@ -492,5 +505,79 @@ fn lookup_matches_the_cpu_specification() {
         println!("lookup (dampen {dampen}): {lit} of {} points lit, max |gpu − cpu| = {worst:.3e} of max {scale:.3e}", points.len());
         assert!(lit > 300, "{lit} points lit");
         assert!(worst <= 1e-5 * scale, "lookup: {worst} > 1e-5 × {scale}");
+    }
+}
+
+/// The scene's surface samples (`eyelight_gpu::inject::samples`), moved on the GPU by a
+/// rotation and a translation of their object: the same points, normals and areas as the CPU
+/// specification's samples (`eyelight_lpv::sample_triangles`) moved by the same matrix
+/// (within 1e-5 m and 1e-5), every sample written, and an emissive material's samples
+/// carrying `π·L·A` (a Lambertian emitter's flux) while others carry none.
+#[test]
+fn surface_samples_move_with_their_object_and_emit_pi_l_a() {
+    let ctx = ctx();
+    let mut data = floor_scene(1.0, 0.5);
+    data.materials
+        .push(Material::new([0.5; 3], [2.0, 1.0, 0.5]));
+    data.materials[1].emission[3] = 1.0;
+    // A second square, emissive, 1 m above.
+    let base = data.vertices.len() as u32;
+    for v in data.vertices.clone() {
+        let mut w = v;
+        w.position[1] = 1.0;
+        w.material = 1;
+        data.vertices.push(w);
+    }
+    let more: Vec<u32> = data.indices.iter().map(|i| i + base).collect();
+    data.indices.extend(more);
+    let model = Mat4::from_translation(Vec3::new(0.3, -0.2, 1.5))
+        * Mat4::from_quat(glam::Quat::from_rotation_y(0.7) * glam::Quat::from_rotation_x(0.2));
+    data.objects = vec![ObjectTransform::new(model)];
+    let scene = SceneBuffers::new(&ctx, &data).unwrap();
+    let spacing = 0.125;
+    let pass = eyelight_gpu::inject::samples::SurfaceSamplePass::new(&ctx, &scene, &data, spacing)
+        .unwrap();
+    assert_eq!(pass.spacing(), spacing);
+    let nan = vec![f32::NAN; (pass.texels().size() / 4) as usize];
+    ctx.queue
+        .write_buffer(pass.texels(), 0, bytemuck::cast_slice(&nan));
+    let mut enc = ctx.device.create_command_encoder(&Default::default());
+    pass.encode(&mut enc);
+    ctx.queue.submit([enc.finish()]);
+    let got = records(
+        &ctx.read_buffer(pass.texels(), pass.count() as u64 * 40)
+            .unwrap(),
+    );
+    let tris: Vec<[Vec3; 3]> = data
+        .indices
+        .chunks_exact(3)
+        .map(|t| {
+            let p = |i: u32| Vec3::from(data.vertices[i as usize].position);
+            [p(t[0]), p(t[1]), p(t[2])]
+        })
+        .collect();
+    let want = eyelight_lpv::sample_triangles(&tris, spacing);
+    assert_eq!(got.len(), want.surfels.len());
+    // 2 m squares in two triangles of 2.83 m edges: 23² pieces per triangle.
+    assert_eq!(got.len(), 4 * 23 * 23);
+    let mut emitted = [0.0f64; 3];
+    for ((g, w), &t) in got.iter().zip(&want.surfels).zip(&want.triangle) {
+        let p = model.transform_point3(Vec3::from(w.position));
+        let n = model.transform_vector3(Vec3::from(w.normal)).normalize();
+        assert!((Vec3::from(g.position) - p).length() < 1e-5, "{g:?} vs {p}");
+        assert!((Vec3::from(g.normal) - n).length() < 1e-5, "{g:?} vs {n}");
+        assert!((g.area - w.area).abs() <= 1e-6 * w.area);
+        if t >= 2 {
+            for (e, f) in emitted.iter_mut().zip(g.flux) {
+                *e += f as f64;
+            }
+        } else {
+            assert_eq!(g.flux, [0.0; 3]);
+        }
+    }
+    // π·L·A over the emissive square of 4 m².
+    for (e, l) in emitted.iter().zip([2.0f64, 1.0, 0.5]) {
+        let want = std::f64::consts::PI * l * 4.0;
+        assert!((e / want - 1.0).abs() < 1e-4, "{e} vs {want}");
     }
 }

@@ -21,6 +21,8 @@ struct Frame {
     info: vec4<u32>,
     // x: blend cells, y: VPL scale, z: geometry scale, w: unused.
     scales: vec4<f32>,
+    // xyz: the camera the cascades were snapped around (m, unsnapped); w: unused.
+    camera: vec4<f32>,
     // Per cascade: origin cell xyz (as f32, exact below 2^24), cell size (m).
     cascades: array<vec4<f32>, 8>,
 }
@@ -95,14 +97,33 @@ fn grid_coords(k: u32, p: vec3<f32>) -> vec3<f32> {
     return p / c.w - c.xyz;
 }
 
-// `Cascade::is_interior`: at least `blend` cells inside the box of cell centres.
-fn interior(k: u32, q: vec3<f32>) -> bool {
-    let u = grid_coords(k, q);
-    let hi = f32(frame.info.x) - 0.5;
-    let lo = min(min(u.x - 0.5, u.y - 0.5), u.z - 0.5);
-    let up = min(min(hi - u.x, hi - u.y), hi - u.z);
-    let inset = min(lo, up);
-    return finite3(q) && inset >= frame.scales.x;
+// `Cascade::reach`: ‖p − camera‖∞ in cells of cascade k.
+fn reach(k: u32, p: vec3<f32>) -> f32 {
+    let d = abs(p - frame.camera.xyz);
+    return max(max(d.x, d.y), d.z) / frame.cascades[k].w;
+}
+
+// `Cascade::full_reach`: N/2 − 3/2 − blend cells.
+fn full_reach() -> f32 {
+    return f32(frame.info.x) / 2.0 - 1.5 - frame.scales.x;
+}
+
+// The cascade's share of what the finer ones left (`eyelight_lpv::inject` `shares`):
+// `Cascade::injection_weight` for all but the coarsest, `Cascade::is_interior` for it.
+fn take(k: u32, p: vec3<f32>) -> f32 {
+    let d = reach(k, p);
+    if (!finite(d)) {
+        return 0.0;
+    }
+    let b = frame.scales.x;
+    if (k + 1u == frame.info.y) {
+        return select(0.0, 1.0, d <= full_reach());
+    }
+    let inner = full_reach() - b;
+    if (b <= 0.0) {
+        return select(0.0, 1.0, d <= inner);
+    }
+    return clamp((inner + b - d) / b, 0.0, 1.0);
 }
 
 @compute @workgroup_size(64, 1, 1)
@@ -127,30 +148,6 @@ fn inject_vpls(@builtin(global_invocation_id) id: vec3<u32>) {
             break;
         }
     }
-    var target_k = 0xffffffffu;
-    var cell = 0u;
-    for (var k = start; k < cascades; k++) {
-        let s = frame.cascades[k].w;
-        let q = t.p + t.n * (0.5 * s);
-        if (interior(k, q)) {
-            let u = grid_coords(k, q);
-            let fn_ = f32(n);
-            if (all(u >= vec3<f32>(0.0)) && all(u < vec3<f32>(fn_))) {
-                let c = vec3<u32>(floor(u));
-                target_k = k;
-                cell = (c.z * n + c.y) * n + c.x;
-                break;
-            }
-        }
-    }
-    if (target_k == 0xffffffffu) {
-        atomicAdd(&counters[9], 1u);
-        return;
-    }
-    atomicAdd(&counters[target_k], 1u);
-    if (all(t.flux == vec3<f32>(0.0))) {
-        return;
-    }
     let lobe = vec4<f32>(
         COSINE_LOBE_C0,
         -COSINE_LOBE_C1 * t.n.y,
@@ -158,14 +155,45 @@ fn inject_vpls(@builtin(global_invocation_id) id: vec3<u32>) {
         -COSINE_LOBE_C1 * t.n.x,
     );
     let n3 = n * n * n;
-    let base = target_k * 12u * n3 + cell;
     let scale = frame.scales.y;
-    for (var colour = 0u; colour < 3u; colour++) {
-        let k = t.flux[colour] * INV_PI;
-        for (var i = 0u; i < 4u; i++) {
-            add_fixed(base + (4u * colour + i) * n3, lobe[i] * k, scale, 10u);
+    let fn_ = f32(n);
+    var first = 0xffffffffu;
+    var rest = 1.0;
+    for (var k = start; k < cascades; k++) {
+        let w = take(k, t.p);
+        var share = rest * w;
+        if (w >= 1.0) {
+            share = rest;
+        }
+        if (share > 0.0) {
+            let s = frame.cascades[k].w;
+            let q = t.p + t.n * (0.5 * s);
+            let u = grid_coords(k, q);
+            if (all(u >= vec3<f32>(0.0)) && all(u < vec3<f32>(fn_))) {
+                let c = vec3<u32>(floor(u));
+                let cell = (c.z * n + c.y) * n + c.x;
+                if (first == 0xffffffffu) {
+                    first = k;
+                }
+                let base = k * 12u * n3 + cell;
+                for (var colour = 0u; colour < 3u; colour++) {
+                    let kk = share * t.flux[colour] * INV_PI;
+                    for (var i = 0u; i < 4u; i++) {
+                        add_fixed(base + (4u * colour + i) * n3, lobe[i] * kk, scale, 10u);
+                    }
+                }
+            }
+        }
+        rest -= share;
+        if (rest <= 0.0) {
+            break;
         }
     }
+    if (first == 0xffffffffu) {
+        atomicAdd(&counters[9], 1u);
+        return;
+    }
+    atomicAdd(&counters[first], 1u);
 }
 
 // Cascade `batch.info.z`'s light volume from the accumulator; clears it.

@@ -35,6 +35,8 @@ use crate::lpv::LpvPropagationPass;
 use bytemuck::{Pod, Zeroable};
 use eyelight_lpv::Cascade;
 
+pub mod samples;
+
 /// The injection shader.
 pub const INJECT_SHADER: &str = include_str!("inject.wgsl");
 
@@ -55,6 +57,7 @@ const GROUP: u32 = 64;
 struct FrameUniform {
     info: [u32; 4],
     scales: [f32; 4],
+    camera: [f32; 4],
     cascades: [[f32; 4]; MAX_CASCADES],
 }
 
@@ -323,6 +326,7 @@ impl LpvInjectPass {
                 GEOMETRY_SCALE,
                 0.0,
             ],
+            camera: cascades[0].camera.extend(0.0).to_array(),
             cascades: [[0.0; 4]; MAX_CASCADES],
         };
         for (k, c) in cascades.iter().enumerate() {

@@ -164,7 +164,12 @@ impl LpvLookupPass {
         }
         let mut g = GridUniform {
             info: [self.n, self.count as u32, options.dampen as u32, points],
-            blend: [cascades[0].blend_cells, 0.0, 0.0, 0.0],
+            blend: [
+                cascades[0].blend_cells,
+                cascades[0].camera.x,
+                cascades[0].camera.y,
+                cascades[0].camera.z,
+            ],
             cascades: [[0.0; 4]; MAX_CASCADES],
         };
         for (k, c) in cascades.iter().enumerate() {

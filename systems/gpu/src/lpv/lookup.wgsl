@@ -10,7 +10,7 @@
 struct Grid {
     // x: N, y: cascades, z: 1 to dampen, w: point count (lookup_points) or 0.
     info: vec4<u32>,
-    // x: blend cells.
+    // x: blend cells; yzw: the camera the cascades were snapped around (m, unsnapped).
     blend: vec4<f32>,
     // Per cascade: origin cell xyz (as f32), cell size (m).
     cascades: array<vec4<f32>, 8>,
@@ -118,23 +118,23 @@ fn incoming(k: u32, p: vec3<f32>, n: vec3<f32>) -> f32 {
     return s;
 }
 
+// `Cascade::weight`: 1 within N/2 − 3/2 − b cells (‖p − camera‖∞) of the camera, falling
+// linearly to 0 over the next b cells.
 fn weight(k: u32, p: vec3<f32>) -> f32 {
     if (!finite3(p)) {
         return 0.0;
     }
-    let u = grid_coords(k, p);
-    let hi = f32(grid.info.x) - 0.5;
-    let lo = min(min(u.x - 0.5, u.y - 0.5), u.z - 0.5);
-    let up = min(min(hi - u.x, hi - u.y), hi - u.z);
-    let d = min(lo, up);
-    if (!(d >= 0.0)) {
+    let q = abs(p - grid.blend.yzw);
+    let d = max(max(q.x, q.y), q.z) / grid.cascades[k].w;
+    if (!finite(d)) {
         return 0.0;
     }
     let b = grid.blend.x;
+    let inner = f32(grid.info.x) / 2.0 - 1.5 - b;
     if (b <= 0.0) {
-        return 1.0;
+        return select(0.0, 1.0, d <= inner);
     }
-    return min(d / b, 1.0);
+    return clamp((inner + b - d) / b, 0.0, 1.0);
 }
 
 // Indirect irradiance per colour at p with unit normal n, lx.
