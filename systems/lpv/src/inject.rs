@@ -289,11 +289,22 @@ pub fn inject_flux_sources(
 }
 
 /// The blocking potential of one surfel in a cell of edge `s`: `B(ω) = (A/s²)·max(n·ω, 0)`,
-/// projected as `(A/s²)·cosLobe(n)` (Kaplanyan & Dachsbacher 2010, §5.3: the fraction of the
-/// cell's cross-section the surfel covers, seen along ω).
+/// projected as `g·(A/s²)·cosLobe(n)` (Kaplanyan & Dachsbacher 2010, §5.3: the fraction of the
+/// cell's cross-section the surfel covers, seen along ω), with the gain `g` =
+/// [`BLOCKING_GAIN`].
 pub fn blocking_potential(n: Vec3, area: f32, cell_size: f32) -> Sh4 {
-    sh::scale(sh::cosine_lobe(n), area / (cell_size * cell_size))
+    sh::scale(sh::cosine_lobe(n), BLOCKING_GAIN * area / (cell_size * cell_size))
 }
+
+/// Gain of the blocking potential, 4/3. The L1 projection of a clamped cosine lobe peaks at
+/// 0.75 (the two-sided evaluation `c₀·b₀ + |c₁·g·ω|` of a surface covering a whole face along
+/// its normal is `0.25 + 0.5`, [`mod@crate::propagate`]), so without a gain an opaque wall keeps
+/// a quarter of the light at every crossing and a sunlit roof lights the closed room under
+/// it (the `leaks` test: 2.5 % of the light above the roof reaches the room, 0.46 % with the
+/// gain). `4/3` makes such a wall block all the light crossing it along its normal and
+/// `1 − (4/3)(0.25 + 0.5·2/√5) = 0.07` of it through the side faces; a surface covering less
+/// of the face blocks proportionally less. A deliberate departure from the paper's `g = 1`.
+pub const BLOCKING_GAIN: f32 = 4.0 / 3.0;
 
 /// Builds the geometry volume of `cascade` from several views' surfels (the lights' RSMs and
 /// the camera's G-buffer), without counting a surface twice.

@@ -65,8 +65,9 @@ fn the_volumes_match_the_committed_digest() {
 /// Recorded on the project's 2-core VM (x86-64), 2026-12-21; IEEE f32 arithmetic without FMA
 /// contraction and no transcendental on this path, so any conforming platform gives it.
 /// Re-minted when the cascade blending moved from the snapped grid's border to the camera
-/// itself (VPLs are now shared between two cascades over a band; 0xcc77_e753_1ac9_3584 before).
-const GOLDEN: u64 = 0x2b8b_bb54_6f26_1e29;
+/// itself (VPLs are now shared between two cascades over a band) and the blocking potential
+/// got its gain 4/3 (`BLOCKING_GAIN`); 0xcc77_e753_1ac9_3584 before.
+const GOLDEN: u64 = 0x2e8c_91f4_d2e8_7b49;
 
 #[test]
 fn a_reused_propagator_gives_the_bits_of_a_fresh_propagation() {

@@ -154,7 +154,7 @@ fn surface_samples_cover_each_triangle_with_pieces_no_wider_than_the_spacing() {
 #[test]
 fn a_wall_of_surface_samples_blocks_as_its_area_says_wherever_the_camera_stands() {
     // A 2 × 2 m wall at x = 0.4 as two triangles, sampled at half of a 0.25 m cell: its
-    // geometry volume holds the wall's area over s² (Σ a₀ = c₀·A/s²·… per cell) and the
+    // geometry volume holds the wall's area over s² times the blocking gain 4/3 and the
     // same bits for two camera positions in one cell — nothing in it depends on the view.
     let a = Vec3::new(0.4, -1.0, -1.0);
     let b = Vec3::new(0.4, 1.0, -1.0);
@@ -170,12 +170,12 @@ fn a_wall_of_surface_samples_blocks_as_its_area_says_wherever_the_camera_stands(
     let g0 = gv(Vec3::new(0.01, 0.02, 0.03));
     let g1 = gv(Vec3::new(0.24, 0.2, 0.11));
     assert_eq!(g0.as_slice(), g1.as_slice());
-    // a₀ of a cosine lobe of weight A/s² is c₀_lobe·A/s² = (√π/2)·A/s²; summed over the
-    // cells, the wall's 4 m².
+    // a₀ of a cosine lobe of weight g·A/s² is (√π/2)·g·A/s²; summed over the cells, the
+    // wall's 4 m² (g = 4/3, `BLOCKING_GAIN`).
     let sum: f64 = g0.as_slice()[..g0.plane_len()]
         .iter()
         .map(|&v| v as f64)
         .sum();
-    let want = (std::f64::consts::PI.sqrt() / 2.0) * 4.0 / (0.25 * 0.25);
+    let want = (std::f64::consts::PI.sqrt() / 2.0) * (4.0 / 3.0) * 4.0 / (0.25 * 0.25);
     assert!((sum / want - 1.0).abs() < 1e-4, "{sum} vs {want}");
 }

@@ -5,9 +5,10 @@
 //! surface twice (the rule of `inject_geometry`); and the lookup's dampening removes light that
 //! reaches a surface from behind it.
 //!
-//! A measured limit worth knowing: an opaque wall (blocking area = cell cross-section)
-//! transmits 26 % of the light behind it in this setup, because the L1 projection of the
-//! blocking lobe peaks at 0.75, not 1 (each crossing face keeps at least 25 %).
+//! A measured limit worth knowing: the L1 projection of the blocking lobe peaks at 0.75, not
+//! 1, so without a gain an opaque wall (blocking area = cell cross-section) transmits 26 % of
+//! the light behind it in this setup; the crate's blocking gain 4/3
+//! (`eyelight_lpv::inject::BLOCKING_GAIN`) brings the peak to 1 (the test prints the share).
 
 use eyelight_lpv::{
     inject_flux_sources, inject_geometry, lookup, propagate, sh, Cascade, FluxSource,
@@ -145,18 +146,17 @@ fn views_merge_without_counting_a_surface_twice() {
     // Different cells: both views' surfaces are kept.
     let (gv, _) = inject_geometry(&c, &[&[s(2.0, 0.5)], &[s(6.0, 0.25)]]);
     let at = |x: usize| gv.cell(gv.cell_index(x, 4, 4));
-    assert_eq!(at(2), sh::scale(sh::cosine_lobe(Vec3::Y), 0.5));
-    assert_eq!(at(6), sh::scale(sh::cosine_lobe(Vec3::Y), 0.25));
+    let g = eyelight_lpv::inject::BLOCKING_GAIN;
+    let lobe = |a: f32| sh::scale(sh::cosine_lobe(Vec3::Y), g * a / 1.0);
+    assert_eq!(at(2), lobe(0.5));
+    assert_eq!(at(6), lobe(0.25));
     // The same cell: the view that covers more wins (either order), no sum.
     for views in [
         [&[s(2.0, 0.5)][..], &[s(2.1, 0.75)][..]],
         [&[s(2.1, 0.75)], &[s(2.0, 0.5)]],
     ] {
         let (gv, _) = inject_geometry(&c, &views);
-        assert_eq!(
-            gv.cell(gv.cell_index(2, 4, 4)),
-            sh::scale(sh::cosine_lobe(Vec3::Y), 0.75)
-        );
+        assert_eq!(gv.cell(gv.cell_index(2, 4, 4)), lobe(0.75));
     }
 }
 

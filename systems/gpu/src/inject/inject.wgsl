@@ -36,6 +36,7 @@ const INV_PI: f32 = 0.318309886;
 const COSINE_LOBE_C0: f32 = 0.886226950;
 const COSINE_LOBE_C1: f32 = 1.023326700;
 const I32_LIMIT: f32 = 2147483520.0;
+const BLOCKING_GAIN: f32 = 1.33333333;
 
 @group(0) @binding(0) var<uniform> batch: Batch;
 @group(0) @binding(1) var<uniform> frame: Frame;
@@ -239,7 +240,8 @@ fn inject_geometry(@builtin(global_invocation_id) id: vec3<u32>) {
         let c = vec3<u32>(floor(u));
         let cell = (c.z * m + c.y) * m + c.x;
         let s = frame.cascades[k].w;
-        let w = t.area / (s * s);
+        // `eyelight_lpv::inject::BLOCKING_GAIN` (4/3) times A/s².
+        let w = BLOCKING_GAIN * t.area / (s * s);
         let base = k * 4u * m3 + cell;
         for (var i = 0u; i < 4u; i++) {
             add_fixed(base + i * m3, lobe[i] * w, scale, 28u);
