@@ -357,8 +357,13 @@ fn image_space_estimators() -> Result<[Estimator; 3]> {
 /// A GPU renderer for `scenario` at [`GPU_SIZE`] with its LPV settings.
 fn gpu_renderer(scenario: &Scenario, scene: &Scene) -> Result<GpuRenderer> {
     let (w, h) = GPU_SIZE;
-    GpuRenderer::with_gi(scene, w, h, gi_settings_of(&scenario.stages.renderer))
-        .context("the GPU renderer")
+    // Fitted as the walkthrough fits its cascades (the scene, the camera at tick 0).
+    let gi = eyelight::renderer::fit_to_scene(
+        gi_settings_of(&scenario.stages.renderer),
+        scene,
+        scenario.camera_at(0, scene).position,
+    )?;
+    GpuRenderer::with_gi(scene, w, h, gi).context("the GPU renderer")
 }
 
 fn render_with(

@@ -376,9 +376,12 @@ pub struct GpuRenderer {
 impl GpuRenderer {
     /// A device (see `eyelight_gpu::context` for how one is chosen), the
     /// scene uploaded, passes for `width × height` frames, with the default
-    /// LPV indirect light.
+    /// LPV indirect light fitted to the scene as its first camera sees it
+    /// ([`fit_to_scene`]).
     pub fn new(scene: &Scene, width: u32, height: u32) -> Result<GpuRenderer> {
-        Self::with_gi(scene, width, height, Some(GiSettings::default()))
+        let camera = scene.cameras.first().map_or(Vec3::ZERO, |c| c.position);
+        let gi = fit_to_scene(Some(GiSettings::default()), scene, camera)?;
+        Self::with_gi(scene, width, height, gi)
     }
 
     /// As [`GpuRenderer::new`], with indirect light of `gi` (`None`: direct
@@ -414,16 +417,22 @@ impl GpuRenderer {
         direct.set_sky(sky);
         let binding = direct.bind(&ctx, &buffers);
         let gi = match gi {
-            Some(settings) => Some(
-                GiPasses::new(
+            Some(settings) => {
+                let mut passes = GiPasses::new(
                     &ctx,
                     &direct,
                     &buffers,
                     settings,
                     emissive_flux_bound(&data),
                 )
-                .context("setting up the LPV passes")?,
-            ),
+                .context("setting up the LPV passes")?;
+                if settings.surface_samples {
+                    passes
+                        .set_surface_samples(&ctx, &buffers, &data)
+                        .context("sampling the scene's surfaces for the LPV")?;
+                }
+                Some(passes)
+            }
             None => None,
         };
         let far = scene
@@ -616,7 +625,7 @@ impl Renderer for GpuRenderer {
         }
         self.direct.submit_with_readback(&self.ctx, enc);
         let pixels = self.direct.read_frame(&self.ctx)?;
-        if let Some(gi) = &self.gi {
+        if let Some(gi) = &mut self.gi {
             gi.finish(&self.ctx, &mut report)?;
         }
         let evidence = match &self.illuminants {
@@ -648,6 +657,44 @@ fn frame_illuminants(e: Evidence) -> FrameIlluminants {
         surface_irradiance: e.surface.map(|s| s.mean),
         emitter_mask: e.emitter_mask,
     }
+}
+
+/// The one-line warning of a frame whose lights had VPLs and none reached
+/// the light propagation volumes (every one outside every cascade's
+/// interior: cells too small for the scene, or a camera far from it), so
+/// its indirect term is zero: `None` when some VPL was injected, the frame
+/// had no indirect light, or no VPL was dropped.
+pub fn vpl_warning(report: &FrameReport) -> Option<String> {
+    let ran = report.lpv_runs + report.lpv_skips > 0;
+    (ran && report.vpls == 0 && report.vpl_outside > 0).then(|| {
+        format!(
+            "no VPL reached the light propagation volumes ({} outside every cascade's \
+             interior): the indirect term is zero; larger cells (--lpv-cell-size) or more \
+             cascades hold the scene",
+            report.vpl_outside
+        )
+    })
+}
+
+/// `gi` with its finest LPV cell fitted to `scene` seen from `camera` (m):
+/// `eyelight_lpv::LpvConfig::fitted_cell_size` over the scene's bounds (the
+/// rule and why are there). `None` stays `None`; a scene without geometry
+/// keeps the configured size. What `eyelight render` (unless
+/// `--lpv-cell-size` is given), the walkthrough (its camera at tick 0),
+/// the sweep and [`GpuRenderer::new`] use, so they agree on the cascades.
+pub fn fit_to_scene(
+    gi: Option<GiSettings>,
+    scene: &Scene,
+    camera: Vec3,
+) -> Result<Option<GiSettings>> {
+    let (Some(mut g), Some(b)) = (gi, scene.bounds()) else {
+        return Ok(gi);
+    };
+    g.config = g
+        .config
+        .fitted(b.min, b.max, camera)
+        .context("fitting the LPV cells to the scene")?;
+    Ok(Some(g))
 }
 
 /// The renderer settings of a scenario's `stages.renderer` (`None` for

@@ -76,6 +76,12 @@ fn run_writes_every_output_and_matches_the_simulation_digests() {
     assert_eq!(lines.len(), 5, "header and 4 rows");
     let header: Vec<&str> = lines[0].split(',').collect();
     let col = header.iter().position(|h| *h == "sim_digest").unwrap();
+    // The VPLs of the volumes each tick looked up: the corridor's lamp and sun reach them.
+    let vpls = header.iter().position(|h| *h == "vpls").unwrap();
+    for l in &lines[1..] {
+        let v: u64 = l.split(',').nth(vpls).unwrap().parse().unwrap();
+        assert!(v > 0, "no VPL in {l}");
+    }
     let gpu: Vec<String> = lines[1..]
         .iter()
         .map(|l| l.split(',').nth(col).unwrap().to_string())

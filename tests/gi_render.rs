@@ -18,7 +18,10 @@
 //!   `√mean(ln((Y + δ)/(Y_golden + δ))²)` with `δ = 10⁻³ cd/m²`, below `GOLDEN_RMS_LOG`
 //!   (0.02, i.e. 2 % RMS); a failure writes the per-pixel `|ln ratio|` image to
 //!   `target/tmp/golden-diff/<scene>.exr`. `GOLDEN_UPDATE=1 cargo test -p eyelight --test
-//!   gi_render` rewrites the goldens.
+//!   gi_render` rewrites the goldens. Re-minted on 2026-12-21 on purpose, when the default LPV
+//!   changed (docs/gi.md): the finest cell fitted to the scene (was 0.25 m), the geometry
+//!   volume from the scene's surface samples (was the RSMs and the camera G-buffer), the
+//!   cascade blending centred on the camera, and the blocking gain 4/3.
 
 use std::path::{Path, PathBuf};
 

@@ -57,7 +57,9 @@ pub struct RenderArgs {
     /// LPV: number of cascades (1..=8; default 3).
     #[arg(long)]
     pub lpv_cascades: Option<u32>,
-    /// LPV: edge of a finest-cascade cell, m (default 0.25).
+    /// LPV: edge of a finest-cascade cell, m (default: fitted to the scene
+    /// and the camera, the smallest power of two of metres whose coarsest
+    /// cascade holds the whole scene; see docs/gi.md).
     #[arg(long)]
     pub lpv_cell_size: Option<f32>,
     /// LPV: propagation iterations (0..=64; default 8).
@@ -219,6 +221,10 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
             bail!("--rsm-size {}: must be in 1..=1024", g.rsm.size);
         }
     }
+    // Validated first, so that a bad option is named as such; the fit only picks the cell.
+    if args.lpv_cell_size.is_none() {
+        gi = crate::renderer::fit_to_scene(gi, &scene, camera.position)?;
+    }
     let (w, h) = args.size;
     let t0 = Instant::now();
     let mut renderer = GpuRenderer::with_gi(&scene, w, h, gi)
@@ -247,9 +253,16 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         write_image(path, &ind, WriteOptions::default())
             .with_context(|| format!("{}: cannot write", path.display()))?;
     }
+    if let Some(warn) = crate::renderer::vpl_warning(&frame.report) {
+        eprintln!("warning: {}: {warn}", args.scene.display());
+    }
+    let cell = gi.map_or(String::new(), |g| {
+        format!(", finest LPV cell {} m", g.config.finest_cell_size)
+    });
     println!(
         "{}: {w}×{h}, {} triangles, {} lights ({} shadow layers, {} unshadowed; {} RSM layers, \
-         {} VPLs, {} overflows), camera {}; setup {:.0} ms, frame {:.0} ms on {}{auto_note}",
+         {} VPLs, {} outside the cascades, {} overflows{cell}), camera {}; setup {:.0} ms, \
+         frame {:.0} ms on {}{auto_note}",
         args.out.display(),
         scene.triangle_count(),
         scene.lights.len(),
@@ -257,6 +270,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         frame.report.unshadowed,
         frame.report.rsm_layers,
         frame.report.vpls,
+        frame.report.vpl_outside,
         frame.report.vpl_overflow + frame.report.geometry_overflow,
         args.camera,
         setup.as_secs_f64() * 1e3,

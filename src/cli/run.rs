@@ -39,7 +39,7 @@ use clap::Args;
 use super::render::parse_size;
 use crate::plot::Canvas;
 use crate::preview::Preview;
-use crate::renderer::{gi_settings_of, GpuRenderer, Renderer};
+use crate::renderer::{fit_to_scene, gi_settings_of, GpuRenderer, Renderer};
 use crate::world::digest::Fnv1a64;
 use crate::world::flat::FlatRenderer;
 use crate::world::snapshot::{self, Dec, Enc};
@@ -62,8 +62,11 @@ pub const DEFAULT_SCENARIO: &str = "assets/scenarios/corridor.ron";
 /// nothing they read changed — an exact skip —, `empty_cascades:N` for N
 /// cascades not propagated because nothing was injected into them), and the
 /// simulation and world digests (hex, see
-/// `crate::world::digest`). Wall times are in `timings.csv`.
-pub const STATS_HEADER: &str = "tick,time_s,cut,log_average_cd_m2,scotopic_log_average,p01_cd_m2,p50_cd_m2,p99_cd_m2,cone_cd_m2,rod_scotopic_cd_m2,estimate_x,estimate_y,white_x,white_y,skipped,sim_digest,world_digest";
+/// `crate::world::digest`), and the VPLs in the light propagation volumes
+/// the frame looked up (0 without indirect light; a frame whose lights'
+/// VPLs all fell outside the cascades also gets a warning on stderr, once
+/// per run). Wall times are in `timings.csv`.
+pub const STATS_HEADER: &str = "tick,time_s,cut,log_average_cd_m2,scotopic_log_average,p01_cd_m2,p50_cd_m2,p99_cd_m2,cone_cd_m2,rod_scotopic_cd_m2,estimate_x,estimate_y,white_x,white_y,skipped,sim_digest,world_digest,vpls";
 
 /// The columns of `timings.csv`: tick and the render, measure and display
 /// wall times of this process (ms; a resumed run keeps the rows of the run
@@ -450,7 +453,8 @@ pub fn run(args: &RunArgs) -> anyhow::Result<ExitCode> {
     let started = Instant::now();
     let (renderer, adapter): (Box<dyn Renderer>, String) = match plan.renderer {
         RendererKind::Gpu => {
-            let gi = gi_settings_of(&scenario.stages.renderer);
+            let start = scenario.camera_at(0, &scene).position;
+            let gi = fit_to_scene(gi_settings_of(&scenario.stages.renderer), &scene, start)?;
             if let Some(g) = &gi {
                 g.config
                     .validate()
@@ -532,6 +536,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<ExitCode> {
         .context("the progress bar's template")?,
     );
     bar.set_position(first);
+    let mut warned_vpls = false;
     for _ in first..ticks {
         let r = walk.step()?;
         bar.inc(1);
@@ -563,7 +568,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<ExitCode> {
         };
         let _ = writeln!(
             outputs.stats,
-            "{},{},{},{:.9e},{:.9e},{:.6e},{:.6e},{:.6e},{:.9e},{:.9e},{:.6},{:.6},{:.6},{:.6},{},{:016x},{:016x}",
+            "{},{},{},{:.9e},{:.9e},{:.6e},{:.6e},{:.6e},{:.9e},{:.9e},{:.6},{:.6},{:.6},{:.6},{},{:016x},{:016x},{}",
             r.tick,
             time_s(r.t_ns),
             r.cut as u8,
@@ -581,7 +586,16 @@ pub fn run(args: &RunArgs) -> anyhow::Result<ExitCode> {
             skipped,
             r.digests.simulation,
             r.digests.world,
+            walk.rendered().map_or(0, |f| f.report.vpls),
         );
+        if let Some(w) = walk
+            .rendered()
+            .and_then(|f| crate::renderer::vpl_warning(&f.report))
+        {
+            if !std::mem::replace(&mut warned_vpls, true) {
+                eprintln!("warning: tick {}: {w}", r.tick);
+            }
+        }
         let _ = writeln!(
             outputs.timings,
             "{},{:.3},{:.3},{:.3}",

@@ -566,8 +566,15 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<ExitCode> {
     let mut rows = Vec::new();
     let mut summaries = Vec::new();
     let mut adapter = String::new();
+    // Every configuration's finest cell is fitted to the scene as the first
+    // frame's camera sees it (`crate::renderer::fit_to_scene`), as `eyelight
+    // render` and the walkthrough fit theirs.
+    let start = frames
+        .first()
+        .map_or(glam::Vec3::ZERO, |(_, f)| f.camera.position);
     for c in &configs {
-        let mut gpu = GpuRenderer::with_gi(&scene, w, h, c.gi)
+        let gi = crate::renderer::fit_to_scene(c.gi, &scene, start)?;
+        let mut gpu = GpuRenderer::with_gi(&scene, w, h, gi)
             .with_context(|| format!("{}: configuration {}", args.input.display(), c.name))?;
         adapter = gpu.adapter();
         for ((tick, inputs), rf) in frames.iter().zip(&refs) {

@@ -167,7 +167,11 @@ impl GiPasses {
         let samples = SurfaceSamplePass::new(ctx, scene, data, spacing)?;
         self.inject_binding = self.inject.bind(
             ctx,
-            &[self.rsm.texels(), self.rsm.camera_texels(), samples.texels()],
+            &[
+                self.rsm.texels(),
+                self.rsm.camera_texels(),
+                samples.texels(),
+            ],
             &self.lpv,
         )?;
         let used = samples.spacing();

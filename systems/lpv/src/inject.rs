@@ -293,7 +293,10 @@ pub fn inject_flux_sources(
 /// cell's cross-section the surfel covers, seen along ω), with the gain `g` =
 /// [`BLOCKING_GAIN`].
 pub fn blocking_potential(n: Vec3, area: f32, cell_size: f32) -> Sh4 {
-    sh::scale(sh::cosine_lobe(n), BLOCKING_GAIN * area / (cell_size * cell_size))
+    sh::scale(
+        sh::cosine_lobe(n),
+        BLOCKING_GAIN * area / (cell_size * cell_size),
+    )
 }
 
 /// Gain of the blocking potential, 4/3. The L1 projection of a clamped cosine lobe peaks at

@@ -75,7 +75,10 @@ fn the_fitted_cell_holds_the_scene_in_the_coarsest_interior_and_half_of_it_does_
             finest_cell_size: 0.5 * s,
             ..base
         };
-        assert!(!coarsest_holds(&half, lo, hi, camera), "{s} m: half holds it");
+        assert!(
+            !coarsest_holds(&half, lo, hi, camera),
+            "{s} m: half holds it"
+        );
     }
 }
 
@@ -86,9 +89,15 @@ fn the_fit_refuses_non_finite_inputs_and_stays_in_range() {
         .fitted_cell_size(Vec3::ZERO, Vec3::ONE, Vec3::splat(f32::NAN))
         .is_err());
     // A point scene under the camera: the smallest cell, a valid configuration.
-    let s = c.fitted_cell_size(Vec3::ZERO, Vec3::ZERO, Vec3::ZERO).unwrap();
+    let s = c
+        .fitted_cell_size(Vec3::ZERO, Vec3::ZERO, Vec3::ZERO)
+        .unwrap();
     assert_eq!(s, eyelight_lpv::grid::FITTED_MIN_CELL);
-    assert!(c.fitted(Vec3::ZERO, Vec3::ZERO, Vec3::ZERO).unwrap().validate().is_ok());
+    assert!(c
+        .fitted(Vec3::ZERO, Vec3::ZERO, Vec3::ZERO)
+        .unwrap()
+        .validate()
+        .is_ok());
     let far = c
         .fitted_cell_size(Vec3::splat(-1e6), Vec3::splat(1e6), Vec3::ZERO)
         .unwrap();
@@ -103,7 +112,11 @@ fn triangle_area(a: Vec3, b: Vec3, c: Vec3) -> f64 {
 #[test]
 fn surface_samples_cover_each_triangle_with_pieces_no_wider_than_the_spacing() {
     let tris = [
-        [Vec3::ZERO, Vec3::new(1.0, 0.0, 0.0), Vec3::new(0.0, 0.0, 2.0)],
+        [
+            Vec3::ZERO,
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::new(0.0, 0.0, 2.0),
+        ],
         [
             Vec3::new(0.3, 1.0, -0.2),
             Vec3::new(0.31, 1.7, 0.4),
@@ -127,7 +140,11 @@ fn surface_samples_cover_each_triangle_with_pieces_no_wider_than_the_spacing() {
         let longest = (b - a).length().max((c - b).length()).max((a - c).length());
         let k = (mine.len() as f32).sqrt();
         assert_eq!(k * k, mine.len() as f32, "k² pieces");
-        assert!(longest / k <= spacing + 1e-6, "pieces {} m wide", longest / k);
+        assert!(
+            longest / k <= spacing + 1e-6,
+            "pieces {} m wide",
+            longest / k
+        );
         let total: f64 = mine.iter().map(|x| x.area as f64).sum();
         let want = triangle_area(a, b, c);
         assert!((total / want - 1.0).abs() < 1e-5, "{total} vs {want}");

@@ -33,12 +33,42 @@ fn room() -> Vec<[Vec3; 3]> {
         t.push([a, b, cc]);
         t.push([a, cc, d]);
     };
-    quad(c(false, false, false), c(true, false, false), c(true, false, true), c(false, false, true));
-    quad(c(false, true, false), c(false, true, true), c(true, true, true), c(true, true, false));
-    quad(c(false, false, false), c(false, false, true), c(false, true, true), c(false, true, false));
-    quad(c(true, false, false), c(true, true, false), c(true, true, true), c(true, false, true));
-    quad(c(false, false, false), c(false, true, false), c(true, true, false), c(true, false, false));
-    quad(c(false, false, true), c(true, false, true), c(true, true, true), c(false, true, true));
+    quad(
+        c(false, false, false),
+        c(true, false, false),
+        c(true, false, true),
+        c(false, false, true),
+    );
+    quad(
+        c(false, true, false),
+        c(false, true, true),
+        c(true, true, true),
+        c(true, true, false),
+    );
+    quad(
+        c(false, false, false),
+        c(false, false, true),
+        c(false, true, true),
+        c(false, true, false),
+    );
+    quad(
+        c(true, false, false),
+        c(true, true, false),
+        c(true, true, true),
+        c(true, false, true),
+    );
+    quad(
+        c(false, false, false),
+        c(false, true, false),
+        c(true, true, false),
+        c(true, false, false),
+    );
+    quad(
+        c(false, false, true),
+        c(true, false, true),
+        c(true, true, true),
+        c(false, true, true),
+    );
     t
 }
 
@@ -50,7 +80,11 @@ fn roof_vpls() -> Vec<RsmTexel> {
         for j in 0..80 {
             let phi = 0.5 * 1e5 * a;
             out.push(RsmTexel {
-                position: [LO.x + (i as f32 + 0.5) * 0.05, HI.y, LO.z + (j as f32 + 0.5) * 0.05],
+                position: [
+                    LO.x + (i as f32 + 0.5) * 0.05,
+                    HI.y,
+                    LO.z + (j as f32 + 0.5) * 0.05,
+                ],
                 normal: [0.0, 1.0, 0.0],
                 flux: [phi; 3],
                 area: a,
@@ -67,7 +101,9 @@ fn luminance(e: [f32; 3]) -> f64 {
 #[test]
 fn a_sunlit_roof_does_not_light_the_closed_room_under_it() {
     let camera = Vec3::new(0.3, 1.6, 0.4);
-    let config = LpvConfig::default().fitted(LO - 1.0, HI + 1.0, camera).unwrap();
+    let config = LpvConfig::default()
+        .fitted(LO - 1.0, HI + 1.0, camera)
+        .unwrap();
     let surfels = sample_triangles(&room(), 0.5 * config.finest_cell_size).surfels;
     let texels = roof_vpls();
     let views: [&[Surfel]; 1] = [&surfels];
@@ -88,9 +124,14 @@ fn a_sunlit_roof_does_not_light_the_closed_room_under_it() {
             let (x, z) = (-1.5 + 0.5 * i as f32, -1.5 + 0.5 * j as f32);
             for d in [0.3f32, 0.6, 1.0] {
                 let o = LookupOptions::default();
-                inside += luminance(lpv.irradiance(Vec3::new(x, HI.y - d, z), Vec3::Y, &o).unwrap());
-                outside +=
-                    luminance(lpv.irradiance(Vec3::new(x, HI.y + d, z), Vec3::NEG_Y, &o).unwrap());
+                inside += luminance(
+                    lpv.irradiance(Vec3::new(x, HI.y - d, z), Vec3::Y, &o)
+                        .unwrap(),
+                );
+                outside += luminance(
+                    lpv.irradiance(Vec3::new(x, HI.y + d, z), Vec3::NEG_Y, &o)
+                        .unwrap(),
+                );
             }
         }
     }
