@@ -142,11 +142,8 @@ fn main() -> Result<()> {
 fn measure(file: &Path, n: u64, (w, h): (u32, u32)) -> Result<(String, String)> {
     let (scenario, scene) = eyelight::world::load(file)?;
     let start = scenario.camera_at(0, &scene).position;
-    let fitted = eyelight::renderer::fit_to_scene(
-        gi_settings_of(&scenario.stages.renderer),
-        &scene,
-        start,
-    )?;
+    let fitted =
+        eyelight::renderer::fit_to_scene(gi_settings_of(&scenario.stages.renderer), &scene, start)?;
     let Some(base) = fitted else {
         bail!("{}: gi off, no LPV rule to measure", file.display());
     };

@@ -131,8 +131,10 @@ struct Rig {
 
 fn gi_settings() -> GiSettings {
     GiSettings {
+        // 16 cells: the blending centred on the camera holds 5.5 cells of the coarsest
+        // cascade around it (N/2 − 3/2 − b), the floor and the wall the tests light.
         config: LpvConfig {
-            resolution: 8,
+            resolution: 16,
             cascades: 3,
             finest_cell_size: 0.25,
             blend_cells: 1.0,
@@ -212,7 +214,7 @@ impl Rig {
             .unwrap();
         self.direct.submit_with_readback(ctx, enc);
         let pixels = self.direct.read_frame(ctx).unwrap();
-        if let Some(gi) = &self.gi {
+        if let Some(gi) = &mut self.gi {
             gi.finish(ctx, &mut report).unwrap();
         }
         (pixels, self.pass.read(ctx).unwrap(), report)

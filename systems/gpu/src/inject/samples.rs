@@ -50,7 +50,7 @@ pub fn sample_records(data: &SceneData, spacing: f32) -> (Vec<f32>, u32, f32) {
                 eyelight_lpv::surface::sample_count(a, b, c, spacing) as u64
             })
             .sum();
-        if total <= MAX_SAMPLES || !(spacing < 1e6) {
+        if total <= MAX_SAMPLES || spacing >= 1e6 || spacing.is_nan() {
             break;
         }
         spacing *= 2.0;
