@@ -52,7 +52,7 @@ pub fn run(args: &InfoArgs) -> anyhow::Result<ExitCode> {
         max_pixels: args.max_pixels,
         white: parse_white(&args.white)?,
     };
-    let stats_opts = StatsOptions { delta: args.delta };
+    let stats_opts = StatsOptions::with_delta(args.delta);
     let mut failed = 0usize;
     let stdout = std::io::stdout();
     for path in &args.files {

@@ -52,9 +52,14 @@ pub const DEFAULT_SCENARIO: &str = "assets/scenarios/corridor.ron";
 /// The columns of `stats.csv`, all deterministic: tick, time (s, exact from
 /// ns), whether the tick follows a cut, the HDR frame's photopic and
 /// scotopic log-averages and 1/50/99 % luminance percentiles (cd/m²; of
-/// the white-balanced frame in the scenario's `integrated` order), the
-/// adaptation luminances (cone cd/m², rod scotopic cd/m²), the white
-/// estimate and the displayed adapted white (CIE x, y), what the tick
+/// the white-balanced frame in the scenario's `integrated` order), its
+/// adapting luminance (the eye's photopic stimulus: the log-average over the
+/// pixels at or above the threshold of visibility, cd/m²), the adaptation
+/// luminances (cone cd/m², rod scotopic cd/m²) and the state's detection
+/// threshold (cd/m²), the white estimate and the displayed adapted white
+/// (CIE x, y), the display frame's `clipped` and `crushed` fractions
+/// (`crate::world::visual::extremes`: every channel ≥ 254; every channel ≤ 1
+/// where the HDR pixel is at or above the threshold), what the tick
 /// skipped (`-` for nothing, else `;`-separated: `white_balance` when the
 /// scenario has no estimator, `shadows:N` for N lights the shadow budget
 /// left unshadowed, `rsm:N` for N lights the RSM budget left without
@@ -63,7 +68,7 @@ pub const DEFAULT_SCENARIO: &str = "assets/scenarios/corridor.ron";
 /// cascades not propagated because nothing was injected into them), and the
 /// simulation and world digests (hex, see
 /// `crate::world::digest`). Wall times are in `timings.csv`.
-pub const STATS_HEADER: &str = "tick,time_s,cut,log_average_cd_m2,scotopic_log_average,p01_cd_m2,p50_cd_m2,p99_cd_m2,cone_cd_m2,rod_scotopic_cd_m2,estimate_x,estimate_y,white_x,white_y,skipped,sim_digest,world_digest";
+pub const STATS_HEADER: &str = "tick,time_s,cut,log_average_cd_m2,scotopic_log_average,p01_cd_m2,p50_cd_m2,p99_cd_m2,adapting_cd_m2,cone_cd_m2,rod_scotopic_cd_m2,threshold_cd_m2,estimate_x,estimate_y,white_x,white_y,clipped,crushed,skipped,sim_digest,world_digest";
 
 /// The columns of `timings.csv`: tick and the render, measure and display
 /// wall times of this process (ms; a resumed run keeps the rows of the run
@@ -107,7 +112,8 @@ pub struct RunArgs {
     #[arg(long, conflicts_with = "resume")]
     pub every: Option<u64>,
     /// Frame size in pixels, WIDTHxHEIGHT (replaces the scenario's
-    /// resolution; the camera's aspect follows it) [default: 320x180].
+    /// resolution; the camera's aspect follows it) [default: the scenario's
+    /// resolution].
     #[arg(long, value_parser = parse_size, conflicts_with = "resume")]
     pub size: Option<(u32, u32)>,
     /// The renderer [default: gpu].
@@ -325,7 +331,12 @@ fn snapshot_payload(plan: &Plan, walk: &mut Walkthrough, outputs: &Outputs) -> V
 }
 
 /// A fresh run's plan from the command line.
-fn fresh_plan(args: &RunArgs, scenario_file: &Path, scenario_ticks: u64) -> anyhow::Result<Plan> {
+fn fresh_plan(
+    args: &RunArgs,
+    scenario_file: &Path,
+    scenario_ticks: u64,
+    resolution: eyelight_scene::scenario::Resolution,
+) -> anyhow::Result<Plan> {
     let every = args.every.unwrap_or(30);
     if every == 0 {
         bail!("--every 0: write every K-th frame with K ≥ 1");
@@ -339,7 +350,8 @@ fn fresh_plan(args: &RunArgs, scenario_file: &Path, scenario_ticks: u64) -> anyh
         ),
         Some(n) => n,
     };
-    let (width, height) = args.size.unwrap_or((320, 180));
+    // The scenario's resolution unless --size replaces it.
+    let (width, height) = args.size.unwrap_or((resolution.width, resolution.height));
     Ok(Plan {
         scenario: scenario_file.to_path_buf(),
         scenario_digest: 0,
@@ -380,6 +392,9 @@ pub fn run(args: &RunArgs) -> anyhow::Result<ExitCode> {
         (None, None) => PathBuf::from(DEFAULT_SCENARIO),
     };
     let (mut scenario, scene) = world::load(&scenario_file)?;
+    if !scenario.description.is_empty() {
+        println!("{}: {}", scenario_file.display(), scenario.description);
+    }
     // `gi: Auto`: the scene's measured front decides the renderer settings.
     let auto = crate::lpv_auto::resolve_scenario(&scenario_file, &mut scenario)?;
     if let Some(c) = &auto {
@@ -414,7 +429,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<ExitCode> {
         None => Plan {
             scenario_digest,
             scene_digest,
-            ..fresh_plan(args, &scenario_file, scenario.ticks())?
+            ..fresh_plan(args, &scenario_file, scenario.ticks(), scenario.resolution)?
         },
     };
     // A snapshot names its scenario for a later run from anywhere.
@@ -561,9 +576,15 @@ pub fn run(args: &RunArgs) -> anyhow::Result<ExitCode> {
         } else {
             skipped.join(";")
         };
+        let d = walk.displayed();
+        let x = visual::extremes(
+            &d.pixels,
+            walk.rendered().map_or(&[][..], |f| &f.pixels[..]),
+            r.eye.threshold,
+        );
         let _ = writeln!(
             outputs.stats,
-            "{},{},{},{:.9e},{:.9e},{:.6e},{:.6e},{:.6e},{:.9e},{:.9e},{:.6},{:.6},{:.6},{:.6},{},{:016x},{:016x}",
+            "{},{},{},{:.9e},{:.9e},{:.6e},{:.6e},{:.6e},{:.9e},{:.9e},{:.9e},{:.6e},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{},{:016x},{:016x}",
             r.tick,
             time_s(r.t_ns),
             r.cut as u8,
@@ -572,12 +593,16 @@ pub fn run(args: &RunArgs) -> anyhow::Result<ExitCode> {
             m.p01,
             m.p50,
             m.p99,
+            m.adapting,
             r.eye.cone,
             r.eye.rod,
+            r.eye.threshold,
             m.white_estimate[0],
             m.white_estimate[1],
             r.eye.white[0],
             r.eye.white[1],
+            x.clipped,
+            x.crushed,
             skipped,
             r.digests.simulation,
             r.digests.world,

@@ -37,7 +37,7 @@ use eyelight_hdr::{
     luminance_stats, read_image, write_image, Calibration, HdrImage, ReadOptions, StatsOptions,
     WriteOptions,
 };
-use eyelight_tonemap::pipeline::scotopic_log_average;
+use eyelight_tonemap::pipeline::scotopic_means;
 use eyelight_tonemap::{
     build, Calibrate, ColorOptions, Frame, Gamut, OperatorOptions, Pipeline, PipelineOptions,
     OPERATORS,
@@ -292,8 +292,16 @@ pub fn run(args: &SequenceArgs) -> anyhow::Result<ExitCode> {
                 Some(g) => g.stimulus(&scene)?,
                 None => {
                     let stats = luminance_stats(&scene, StatsOptions::default());
-                    let scot = scotopic_log_average(&scene, stats.delta);
-                    Stimulus::from_luminance_stats(&stats, Some(scot), PercentileFilter::default())
+                    let scot = scotopic_means(
+                        &scene,
+                        stats.delta,
+                        eyelight_hdr::stats::scotopic_visibility_threshold(),
+                    );
+                    Stimulus::from_luminance_stats(
+                        &stats,
+                        Some(scot.adapting),
+                        PercentileFilter::default(),
+                    )
                 }
             };
             let cut = args.cut_at.contains(&index);
@@ -432,9 +440,9 @@ impl GpuSequence {
         let delta = StatsOptions::default().delta;
         let s = self.stats.run(&self.ctx, scene, delta)?;
         let stats = s.with_histogram(self.stats.read_histogram(&self.ctx)?);
-        let scot =
+        let (_, scot) =
             self.wb
-                .scotopic_log_average(&self.ctx, &self.scotopic_group, self.pixels, delta)?;
+                .scotopic_means(&self.ctx, &self.scotopic_group, self.pixels, delta)?;
         self.visual.upload(scene)?;
         Ok(Stimulus::from_luminance_stats(
             &stats,

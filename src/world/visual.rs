@@ -9,8 +9,9 @@
 //! 2. [`Eye::balance`]: the temporal white balance advances to the estimate
 //!    (first tick adapted to it, or to D65 when the estimator fell back);
 //! 3. [`measure_luminance`]: the luminance statistics (photopic and scotopic
-//!    log-averages, histogram metering 10-90 %) that give the adaptation
-//!    stimulus — of the frame as rendered in the default order
+//!    adapting luminances — log-averages over the pixels at or above the
+//!    threshold of visibility —, histogram metering 10-90 % of the same
+//!    pixels) that give the adaptation stimulus — of the frame as rendered in the default order
 //!    (`balance-then-tonemap`), of the frame after the white-balance
 //!    correction in the `integrated` order;
 //! 4. [`Eye::adapt`]: the adaptation model advances by one tick `dt` to the
@@ -40,7 +41,7 @@ use eyelight_scene::scenario::WhiteBalanceSettings;
 
 use eyelight_adapt::{Adapter, ModelKind, PercentileFilter, Stimulus};
 use eyelight_hdr::{luminance_stats, LuminanceStats, StatsOptions};
-use eyelight_tonemap::pipeline::scotopic_log_average;
+use eyelight_tonemap::pipeline::scotopic_means;
 use eyelight_tonemap::{build, Calibrate, Frame, OperatorParams, Pipeline, PipelineOptions};
 use eyelight_whitebalance::{
     apply, check_downsample, estimate, Estimate, EstimateOptions, Estimator, ImageView, Scratch,
@@ -55,6 +56,11 @@ pub struct Measurement {
     pub log_average: f64,
     /// Scotopic log-average, scotopic cd/m².
     pub scotopic: f64,
+    /// The adapting luminances the eye follows, photopic cd/m² and
+    /// scotopic cd/m²: the log-averages over the pixels at or above the
+    /// threshold of visibility (`eyelight_image::LuminanceStats::adapting`).
+    pub adapting: f64,
+    pub scotopic_adapting: f64,
     /// Luminance percentiles 1, 50 and 99 %, cd/m² (histogram bins).
     pub p01: f64,
     pub p50: f64,
@@ -75,6 +81,54 @@ pub struct EyeReadout {
     pub rod: f64,
     /// The displayed adapted white (CIE 1931 x, y).
     pub white: [f64; 2],
+    /// The detection threshold of the state (a small white test, cd/m²;
+    /// `eyelight_adapt::Readout::threshold`, Ferwerda et al. 1996's TVI).
+    pub threshold: f64,
+}
+
+/// How much of a display frame lost its detail at either end of the code
+/// range, as fractions of all its pixels.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Extremes {
+    /// Pixels at the top code: every channel ≥ [`CLIPPED_CODE`].
+    pub clipped: f64,
+    /// Pixels crushed to black where the eye could see: every channel ≤
+    /// [`CRUSHED_CODE`] while the HDR pixel's luminance is at or above the
+    /// eye's detection threshold at its current state.
+    pub crushed: f64,
+}
+
+/// The lowest code of a clipped channel (8-bit sRGB).
+pub const CLIPPED_CODE: u8 = 254;
+/// The highest code of a crushed channel (8-bit sRGB).
+pub const CRUSHED_CODE: u8 = 1;
+
+/// [`Extremes`] of a display frame and the HDR frame it shows (same
+/// length; pixel luminance `Y` of the working space) for an eye whose
+/// detection threshold is `threshold` cd/m² (NaN: no pixel counts as
+/// visible, so nothing is crushed). An empty frame has none of either.
+pub fn extremes(display: &[[u8; 3]], hdr: &[[f32; 3]], threshold: f64) -> Extremes {
+    let n = display.len().min(hdr.len());
+    if n == 0 {
+        return Extremes {
+            clipped: 0.0,
+            crushed: 0.0,
+        };
+    }
+    let (mut clipped, mut crushed) = (0u64, 0u64);
+    for (d, h) in display.iter().zip(hdr) {
+        if d.iter().all(|&c| c >= CLIPPED_CODE) {
+            clipped += 1;
+        } else if d.iter().all(|&c| c <= CRUSHED_CODE)
+            && eyelight_color::luminance_f32(*h) as f64 >= threshold
+        {
+            crushed += 1;
+        }
+    }
+    Extremes {
+        clipped: clipped as f64 / n as f64,
+        crushed: crushed as f64 / n as f64,
+    }
 }
 
 /// Where the eye's illuminant estimate comes from.
@@ -159,6 +213,8 @@ pub fn measure(eye: &mut Eye, frame: &HdrFrame) -> Result<Measurement> {
     Ok(Measurement {
         log_average: f64::NAN,
         scotopic: f64::NAN,
+        adapting: f64::NAN,
+        scotopic_adapting: f64::NAN,
         p01: f64::NAN,
         p50: f64::NAN,
         p99: f64::NAN,
@@ -181,14 +237,20 @@ pub fn measure_luminance(eye: &mut Eye, frame: &HdrFrame, m: &mut Measurement) -
         &frame.pixels
     };
     let stats: LuminanceStats = luminance_stats(pixels, StatsOptions::default());
-    let scotopic = scotopic_log_average(pixels, stats.delta);
+    let scotopic = scotopic_means(
+        pixels,
+        stats.delta,
+        eyelight_hdr::stats::scotopic_visibility_threshold(),
+    );
     m.stimulus = Some(Stimulus::from_luminance_stats(
         &stats,
-        Some(scotopic),
+        Some(scotopic.adapting),
         PercentileFilter::default(),
     ));
     m.log_average = stats.log_average;
-    m.scotopic = scotopic;
+    m.scotopic = scotopic.log_average;
+    m.adapting = stats.adapting;
+    m.scotopic_adapting = scotopic.adapting;
     m.p01 = stats.percentile(1.0);
     m.p50 = stats.percentile(50.0);
     m.p99 = stats.percentile(99.0);
@@ -264,6 +326,23 @@ impl Eye {
                  general-grey-world, grey-edge and grey-edge-2 read it",
                 wb.downsample,
                 wb.estimator.as_ref().map_or("none", |e| e.as_str())
+            );
+        }
+        // A setting nothing reads is refused, not ignored.
+        let d = WhiteBalanceSettings::default();
+        let reads_pixels = matches!(source, Some(Source::Image { .. }));
+        if wb.mask_emitters != d.mask_emitters && !reads_pixels {
+            anyhow::bail!(
+                "white_balance.mask_emitters = {} does not apply to estimator {}: only the \
+                 image-space estimators read pixels",
+                wb.mask_emitters,
+                wb.estimator.as_ref().map_or("none", |e| e.as_str())
+            );
+        }
+        if wb.order != d.order && source.is_none() {
+            anyhow::bail!(
+                "white_balance.order = {} does not apply without an estimator",
+                wb.order.as_str()
             );
         }
         Ok(Eye {
@@ -376,15 +455,23 @@ impl Eye {
 
     /// The readout for `stats.csv` (NaN before the first tick).
     pub fn readout(&self) -> EyeReadout {
-        let (cone, rod) = self.adapter.as_ref().map_or((f64::NAN, f64::NAN), |a| {
-            let ad = a.adaptation();
-            (ad.cone, ad.rod)
-        });
+        let (cone, rod, threshold) =
+            self.adapter
+                .as_ref()
+                .map_or((f64::NAN, f64::NAN, f64::NAN), |a| {
+                    let ad = a.adaptation();
+                    (ad.cone, ad.rod, a.readout().threshold)
+                });
         let white = self
             .wb
             .as_ref()
             .map_or([f64::NAN; 2], |w| [w.white().x, w.white().y]);
-        EyeReadout { cone, rod, white }
+        EyeReadout {
+            cone,
+            rod,
+            white,
+            threshold,
+        }
     }
 
     /// The bits of the eye's state for the world digest: the adaptation

@@ -2,7 +2,9 @@
 //! (`eyelight_hdr::luminance_stats`) on real photographs and on hard inputs
 //! (black, NaN/Inf, negative, denormal, ×1e20 outliers, a partial last
 //! chunk): counts exactly, min/max to an ulp of Y, the log-average to 1e-5
-//! relative, the percentiles to 1e-5 relative (or exactly 0), the log
+//! relative, the adapting luminance (the log-average over the pixels at or
+//! above the threshold of visibility) to 1e-5 relative and its pixel count
+//! to 1e-4 of the pixels, the percentiles to 1e-5 relative (or exactly 0), the log
 //! histogram read back to 1e-4 of the pixels and its engine metering
 //! (`eyelight_adapt::meter`) to 1e-5 relative. Reruns give
 //! identical bits. Runs on whatever adapter the environment selects (lavapipe
@@ -67,9 +69,19 @@ fn compare(name: &str, cpu: &LuminanceStats, gpu: &GpuLuminanceStats) {
         ("max", cpu.max, gpu.max, 2e-7),
         ("min_positive", cpu.min_positive, gpu.min_positive, 2e-7),
         ("log_average", cpu.log_average, gpu.log_average, 1e-5),
+        ("adapting", cpu.adapting, gpu.adapting, 1e-5),
     ] {
         assert!(rel(c, v) <= tol, "{name}: {what} cpu {c:e} gpu {v:e}");
     }
+    // The adapting field: the same pixels, up to those whose Y lies within
+    // an ulp of the visibility threshold.
+    assert_eq!(cpu.visibility, gpu.visibility, "{name}: visibility");
+    assert!(
+        cpu.visible.abs_diff(gpu.visible) as f64 <= 1e-4 * cpu.pixels as f64,
+        "{name}: visible cpu {} gpu {}",
+        cpu.visible,
+        gpu.visible
+    );
     for (i, &p) in PERCENTILES.iter().enumerate() {
         let c = cpu.percentile(p as f64);
         let v = gpu.percentiles[i];

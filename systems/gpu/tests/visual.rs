@@ -109,18 +109,30 @@ fn white_balance_estimates_match_the_cpu() {
     for (name, w, h, px) in &frames {
         let buf = upload(&ctx, px);
         let group = pass.bind(&ctx, &buf);
-        // The scotopic log-average rides on the same pass.
-        let cpu = eyelight_tonemap::pipeline::scotopic_log_average(px, 1e-6);
-        let gpu = pass
-            .scotopic_log_average(&ctx, &group, px.len() as u32, 1e-6)
+        // The scotopic log-average and the rods' adapting luminance ride on
+        // the same pass.
+        let cpu = eyelight_tonemap::pipeline::scotopic_means(
+            px,
+            1e-6,
+            eyelight_hdr::stats::scotopic_visibility_threshold(),
+        );
+        let (gpu, gpu_adapting) = pass
+            .scotopic_means(&ctx, &group, px.len() as u32, 1e-6)
             .unwrap();
         eprintln!(
-            "{name}: scotopic log-average rel. error {:.2e}",
-            rel(cpu, gpu)
+            "{name}: scotopic log-average rel. error {:.2e}, adapting {:.2e}",
+            rel(cpu.log_average, gpu),
+            rel(cpu.adapting, gpu_adapting)
         );
         assert!(
-            rel(cpu, gpu) <= 2e-5,
-            "{name}: scotopic cpu {cpu:e} gpu {gpu:e}"
+            rel(cpu.log_average, gpu) <= 2e-5,
+            "{name}: scotopic cpu {:e} gpu {gpu:e}",
+            cpu.log_average
+        );
+        assert!(
+            rel(cpu.adapting, gpu_adapting) <= 2e-5,
+            "{name}: scotopic adapting cpu {:e} gpu {gpu_adapting:e}",
+            cpu.adapting
         );
         for e in &estimators {
             for clip in [f32::INFINITY, 50.0] {

@@ -18,6 +18,22 @@
 //! - negative (`Y < 0`) and denormal (`0 < Y < f32::MIN_POSITIVE`): counted,
 //!   then flushed to 0 and included as 0.
 //! - out of gamut: finite, `Y ≥ 0`, some channel negative (counted only).
+//!
+//! The adapting field ([`LuminanceStats::adapting`], the luminance the eye
+//! adapts to): the log-average over the *visible* pixels only, those with
+//! `Y ≥` [`StatsOptions::visibility`] (default [`visibility_threshold`], the
+//! absolute threshold of vision). A pixel below it sends the eye no light it
+//! can detect at any state of adaptation — the void around an object, a
+//! black sky, an unlit surface — so it is not part of the field the eye
+//! adapts to, whatever share of the frame it covers: leaving it out (rather
+//! than flooring it) keeps the adapting luminance the same when the frame is
+//! cropped or widened onto more void. Over the visible pixels the statistic
+//! is the log-average of Reinhard et al. 2002 (eq. 1) without `δ` (every
+//! value is ≥ the threshold): a frame of one visible luminance meters as
+//! that luminance, and a region covering a fraction `f` of the visible
+//! field moves `ln` of the result by exactly `f` times its log-ratio to the
+//! rest. A frame with no visible pixel meters as its log-average (the eye
+//! in the dark).
 
 use eyelight_color::luminance_f32;
 use eyelight_color::math::ln;
@@ -58,17 +74,65 @@ pub fn bin_range(b: usize) -> (f32, f32) {
     (lo, hi)
 }
 
+/// The rods' absolute threshold, log10 scotopic cd/m²: the floor of the
+/// scotopic threshold-versus-intensity function of Ferwerda, Pattanaik,
+/// Shirley & Greenberg 1996 ("A model of visual adaptation for realistic
+/// image synthesis", SIGGRAPH), the dimmest light a fully dark-adapted eye
+/// detects (the same constant as `eyelight_eye::threshold::ROD_FLOOR_LOG`,
+/// which a test of `eyelight-adapt` checks).
+pub const ROD_ABSOLUTE_THRESHOLD_LOG10: f64 = -2.86;
+
+/// The threshold of visibility in scotopic cd/m²: `10^−2.86` = 1.38·10⁻³.
+pub fn scotopic_visibility_threshold() -> f64 {
+    libm::pow(10.0, ROD_ABSOLUTE_THRESHOLD_LOG10)
+}
+
+/// The threshold of visibility in photopic cd/m²: the rods' absolute
+/// threshold of a D65 white, `10^−2.86 / (V/Y)` with `V/Y = 0.843` (the
+/// CIE 1951 scotopic luminance of D65 white per photopic unit) = 1.64·10⁻³
+/// cd/m². The cones' own floor (`10^−0.72` cd/m²) is higher: the rods see
+/// first.
+pub fn visibility_threshold() -> f64 {
+    scotopic_visibility_threshold() / eyelight_color::scotopic([1.0, 1.0, 1.0])
+}
+
 /// Options of the statistics pass.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StatsOptions {
     /// `δ` of the log-average, default [`DEFAULT_DELTA`].
     pub delta: f64,
+    /// The visibility threshold of the adapting field, in the image's unit
+    /// (cd/m² for an absolute frame); default [`visibility_threshold`]. A
+    /// value that is not finite and > 0 is taken as the default.
+    pub visibility: f64,
 }
 
 impl Default for StatsOptions {
     fn default() -> Self {
         StatsOptions {
             delta: DEFAULT_DELTA,
+            visibility: visibility_threshold(),
+        }
+    }
+}
+
+impl StatsOptions {
+    /// The default options with log-average `δ` = `delta`.
+    pub fn with_delta(delta: f64) -> StatsOptions {
+        StatsOptions {
+            delta,
+            ..StatsOptions::default()
+        }
+    }
+
+    /// [`StatsOptions::visibility`], or its default when it is not finite
+    /// and > 0; as f32, the precision both the CPU and the GPU compare in.
+    pub fn visibility_f32(&self) -> f32 {
+        let v = self.visibility as f32;
+        if v.is_finite() && v > 0.0 {
+            v
+        } else {
+            visibility_threshold() as f32
         }
     }
 }
@@ -100,6 +164,13 @@ pub struct LuminanceStats {
     pub log_average: f64,
     /// The `δ` used.
     pub delta: f64,
+    /// Pixels of the adapting field: finite, `Y ≥` [`LuminanceStats::visibility`].
+    pub visible: u64,
+    /// The adapting luminance (module doc): `exp(mean(ln L))` over the
+    /// visible pixels; [`LuminanceStats::log_average`] when none is.
+    pub adapting: f64,
+    /// The visibility threshold used (f32-rounded).
+    pub visibility: f64,
     /// Counts per bin of positive luminances ([`hist_bin`]); zeros are
     /// counted in [`LuminanceStats::zero`].
     pub histogram: Vec<u64>,
@@ -117,6 +188,8 @@ struct Partial {
     max: f32,
     min_positive: f32,
     sum_ln: f64,
+    visible: u64,
+    sum_ln_visible: f64,
     hist: Vec<u32>,
 }
 
@@ -133,6 +206,8 @@ impl Partial {
             max: f32::NEG_INFINITY,
             min_positive: f32::INFINITY,
             sum_ln: 0.0,
+            visible: 0,
+            sum_ln_visible: 0.0,
             hist: vec![0; HIST_BINS],
         }
     }
@@ -195,9 +270,10 @@ impl LogSum {
     }
 }
 
-fn reduce_chunk(px: &[[f32; 3]], delta: f64) -> Partial {
+fn reduce_chunk(px: &[[f32; 3]], delta: f64, visibility: f32) -> Partial {
     let mut p = Partial::new();
     let mut logs = LogSum::new();
+    let mut visible = LogSum::new();
     for &c in px {
         // A finite Y implies finite channels (the weights are positive, so an
         // infinite channel gives ±∞ or NaN), so one test on Y selects the
@@ -211,6 +287,10 @@ fn reduce_chunk(px: &[[f32; 3]], delta: f64) -> Partial {
             p.min_positive = p.min_positive.min(y);
             p.max = p.max.max(y);
             logs.add(delta + y as f64);
+            if y >= visibility {
+                p.visible += 1;
+                visible.add(y as f64);
+            }
             continue;
         }
         if c[0].is_nan() || c[1].is_nan() || c[2].is_nan() {
@@ -236,6 +316,7 @@ fn reduce_chunk(px: &[[f32; 3]], delta: f64) -> Partial {
         p.min = p.min_positive;
     }
     p.sum_ln = logs.total() + p.zero as f64 * ln(delta);
+    p.sum_ln_visible = visible.total();
     p
 }
 
@@ -249,9 +330,10 @@ pub fn luminance_stats(pixels: &[[f32; 3]], opts: StatsOptions) -> LuminanceStat
     } else {
         DEFAULT_DELTA
     };
+    let visibility = opts.visibility_f32();
     let partials: Vec<Partial> = pixels
         .par_chunks(CHUNK)
-        .map(|c| reduce_chunk(c, delta))
+        .map(|c| reduce_chunk(c, delta, visibility))
         .collect();
     let mut s = LuminanceStats {
         pixels: pixels.len() as u64,
@@ -267,11 +349,17 @@ pub fn luminance_stats(pixels: &[[f32; 3]], opts: StatsOptions) -> LuminanceStat
         min_positive: 0.0,
         log_average: delta,
         delta,
+        visible: 0,
+        adapting: delta,
+        visibility: visibility as f64,
         histogram: vec![0; HIST_BINS],
     };
     let (mut min, mut max, mut minp) = (f32::INFINITY, f32::NEG_INFINITY, f32::INFINITY);
     let mut sum_ln = 0.0f64;
+    let mut sum_ln_visible = 0.0f64;
     for p in &partials {
+        s.visible += p.visible;
+        sum_ln_visible += p.sum_ln_visible;
         s.nan += p.nan;
         s.inf += p.inf;
         s.negative += p.negative;
@@ -293,7 +381,19 @@ pub fn luminance_stats(pixels: &[[f32; 3]], opts: StatsOptions) -> LuminanceStat
         s.min_positive = if minp.is_finite() { minp as f64 } else { 0.0 };
         s.log_average = libm::exp(sum_ln / s.finite as f64);
     }
+    s.adapting = adapting_luminance(s.visible, sum_ln_visible, s.log_average);
     s
+}
+
+/// The adapting luminance from its sums: `exp(Σ ln L / n)` over `n`
+/// visible pixels, `log_average` when `n = 0` (shared with the GPU pass's
+/// read-back, so both apply the one rule).
+pub fn adapting_luminance(visible: u64, sum_ln_visible: f64, log_average: f64) -> f64 {
+    if visible > 0 {
+        libm::exp(sum_ln_visible / visible as f64)
+    } else {
+        log_average
+    }
 }
 
 impl LuminanceStats {
@@ -379,6 +479,12 @@ pub struct FrameStats {
     pub delta: f64,
     /// Log-average scotopic luminance, when an operator asked for it.
     pub scotopic_log_average: Option<f64>,
+    /// The adapting luminance ([`LuminanceStats::adapting`]): what a still
+    /// frame adapts the eye to.
+    pub adapting: f64,
+    /// The scotopic adapting luminance (the same rule on scotopic
+    /// luminance), when an operator asked for it.
+    pub scotopic_adapting: Option<f64>,
 }
 
 impl FrameStats {
@@ -393,6 +499,8 @@ impl FrameStats {
             min_positive: s.min_positive,
             delta: s.delta,
             scotopic_log_average: None,
+            adapting: s.adapting,
+            scotopic_adapting: None,
         }
     }
 }

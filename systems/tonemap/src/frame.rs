@@ -25,14 +25,15 @@ impl<'a> Frame<'a> {
     }
 }
 
-/// The adaptation state of a still frame: its own log-averages of photopic
-/// and scotopic luminance (the scotopic one, when the statistics hold it;
-/// else the photopic one times the D65 ratio `V/Y`,
+/// The adaptation state of a still frame: its own adapting luminances,
+/// photopic and scotopic (the log-averages over the visible pixels,
+/// [`eyelight_image::LuminanceStats::adapting`]; the scotopic one when the
+/// statistics hold it, else the photopic one times the D65 ratio `V/Y`,
 /// [`eyelight_eye::d65_scotopic_ratio`]). The temporal models of the
 /// adaptation crate supply the state per tick instead, so that every
 /// operator follows the eye's state.
 pub fn static_adaptation(stats: &FrameStats) -> AdaptationLuminance {
-    AdaptationLuminance::from_log_averages(stats.log_average, stats.scotopic_log_average)
+    AdaptationLuminance::from_log_averages(stats.adapting, stats.scotopic_adapting)
 }
 
 /// Everything an operator reads besides the pixels.

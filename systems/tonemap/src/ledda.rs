@@ -358,12 +358,14 @@ impl ToneMapper for Ledda {
             self.filtered_rod.clear();
             self.filtered_rod.resize(frame.pixels.len(), 0.0);
         }
-        // Normalisers: the frame's log-averages with the same δ as F.
-        let mean_cone = sane_adaptation(ctx.stats.log_average);
+        // Normalisers: the frame's adapting luminances (the log-averages
+        // over its visible pixels), so that over the visible field F/mean
+        // averages 1 and the void does not shift the local adaptation.
+        let mean_cone = sane_adaptation(ctx.stats.adapting);
         let mean_rod = sane_adaptation(
             ctx.stats
-                .scotopic_log_average
-                .unwrap_or(ctx.stats.log_average * d65_scotopic_ratio()),
+                .scotopic_adapting
+                .unwrap_or(ctx.stats.adapting * d65_scotopic_ratio()),
         );
         let pc = PixelConstants {
             offset_cone: (sane_adaptation(ctx.adaptation.cone).log10() - gamma * mean_cone.log10())

@@ -80,29 +80,58 @@ fn coverage(a: f32) -> f32 {
 /// ([`eyelight_color::scotopic`]), in fixed chunks combined in order: the
 /// same bits for any thread count; `δ` when no pixel is finite.
 pub fn scotopic_log_average(px: &[[f32; 3]], delta: f64) -> f64 {
+    scotopic_means(px, delta, eyelight_image::stats::scotopic_visibility_threshold()).log_average
+}
+
+/// The two scotopic statistics of a frame, one pass.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ScotopicMeans {
+    /// `exp(mean(ln(δ + V)))` over pixels whose `V` is finite; `δ` when none.
+    pub log_average: f64,
+    /// The rods' adapting luminance, the rule of
+    /// [`eyelight_image::LuminanceStats::adapting`] on scotopic luminance:
+    /// `exp(mean(ln V))` over the pixels with `V ≥ visibility` (compared
+    /// in f32), the log-average when none.
+    pub adapting: f64,
+}
+
+/// [`ScotopicMeans`] of `px`: `visibility` in scotopic cd/m² (the rods'
+/// absolute threshold, `eyelight_image::stats::scotopic_visibility_threshold`,
+/// for the world and the tools).
+pub fn scotopic_means(px: &[[f32; 3]], delta: f64, visibility: f64) -> ScotopicMeans {
+    let floor = visibility as f32;
     // Fixed chunks, combined in order: the same bits for any thread count.
-    let parts: Vec<(f64, u64)> = px
+    let parts: Vec<(f64, u64, f64, u64)> = px
         .par_chunks(eyelight_image::stats::CHUNK)
         .map(|c| {
-            let mut sum = 0.0;
-            let mut n = 0u64;
+            let (mut sum, mut n, mut vis, mut nv) = (0.0, 0u64, 0.0, 0u64);
             for p in c {
                 let v = scotopic([p[0] as f64, p[1] as f64, p[2] as f64]);
                 if v.is_finite() {
                     sum += ln(delta + v);
                     n += 1;
+                    if v as f32 >= floor {
+                        vis += ln(v);
+                        nv += 1;
+                    }
                 }
             }
-            (sum, n)
+            (sum, n, vis, nv)
         })
         .collect();
-    let (sum, n) = parts
+    let (sum, n, vis, nv) = parts
         .iter()
-        .fold((0.0, 0), |(s, k), &(a, b)| (s + a, k + b));
-    if n == 0 {
+        .fold((0.0, 0, 0.0, 0), |(s, k, a, b), &(c, d, e, f)| {
+            (s + c, k + d, a + e, b + f)
+        });
+    let log_average = if n == 0 {
         delta
     } else {
         libm::exp(sum / n as f64)
+    };
+    ScotopicMeans {
+        log_average,
+        adapting: eyelight_image::stats::adapting_luminance(nv, vis, log_average),
     }
 }
 
@@ -131,7 +160,7 @@ impl Pipeline {
     ) -> (FrameContext, f64) {
         let o = self.options;
         let mut k = o.scale * o.exposure.exp2();
-        let stats_opts = StatsOptions { delta: o.delta };
+        let stats_opts = StatsOptions::with_delta(o.delta);
         if let Calibrate::LogAverage(target) = o.calibrate {
             // Calibration sets the absolute level (superseding `scale`);
             // exposure compensates on top of it. One extra statistics pass,
@@ -160,7 +189,13 @@ impl Pipeline {
         let mut fs = FrameStats::from_luminance(&stats);
         if self.operator.needs_scotopic() {
             let px: &[[f32; 3]] = if k != 1.0 { &self.scaled } else { frame.pixels };
-            fs.scotopic_log_average = Some(scotopic_log_average(px, o.delta));
+            let m = scotopic_means(
+                px,
+                o.delta,
+                eyelight_image::stats::scotopic_visibility_threshold(),
+            );
+            fs.scotopic_log_average = Some(m.log_average);
+            fs.scotopic_adapting = Some(m.adapting);
         }
         let adaptation = adaptation.unwrap_or_else(|| static_adaptation(&fs));
         (

@@ -10,6 +10,7 @@ use crate::mesopic::{Mesopic, MesopicParams};
 use crate::naka_rushton::{NakaRushton, NakaRushtonParams};
 use crate::params::InvalidParameter;
 use crate::pattanaik::{Pattanaik, PattanaikParams};
+use crate::photographic::{Photographic, PhotographicParams};
 use crate::reinhard::{Reinhard, ReinhardParams};
 use crate::reinhard_local::{ReinhardLocal, ReinhardLocalParams};
 use crate::ToneMapper;
@@ -21,6 +22,7 @@ pub const OPERATORS: &[&str] = &[
     "durand",
     "naka-rushton",
     "mesopic",
+    "photographic",
     "pattanaik",
     "ledda",
     "hable",
@@ -40,6 +42,7 @@ pub struct OperatorParams {
     pub naka_rushton: NakaRushtonParams,
     /// The mesopic operator also reads `naka_rushton` (its cone path and display).
     pub mesopic: MesopicParams,
+    pub photographic: PhotographicParams,
     pub hable: HableParams,
     pub aces: AcesParams,
     pub agx: AgxParams,
@@ -88,6 +91,10 @@ pub fn build(name: &str, params: &OperatorParams) -> Result<Box<dyn ToneMapper>,
                 params.mesopic.clone(),
                 params.naka_rushton.clone(),
             ))
+        }
+        "photographic" => {
+            params.photographic.validate()?;
+            Box::new(Photographic::new(params.photographic.clone()))
         }
         "hable" => Box::new(Hable::new(params.hable.clone())),
         "aces" => Box::new(Aces::new(params.aces.clone())),

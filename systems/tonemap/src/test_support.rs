@@ -16,6 +16,8 @@ pub(crate) fn context(cone: f64, rod: f64) -> FrameContext {
             min_positive: 0.0,
             delta: 1e-6,
             scotopic_log_average: Some(rod),
+            adapting: cone,
+            scotopic_adapting: Some(rod),
         },
         adaptation: AdaptationLuminance { cone, rod },
         color: ColorOptions::default(),

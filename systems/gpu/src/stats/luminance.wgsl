@@ -9,6 +9,11 @@
 // f32 sum of logarithms has a fixed order, so reruns on one adapter give the
 // same bits. Pass `summarize`: one workgroup sums the chunk results in chunk
 // order and reads the percentiles off the histogram.
+//
+// The adapting field (`LuminanceStats::adapting` of the CPU): positive
+// normal pixels with y >= params.visibility (f32, as on the CPU) are counted
+// (`visible`) and their ln y summed (`sum_ln_visible`), in the same order as
+// the log-average's sum.
 
 const CHUNK: u32 = 65536u;
 const WG: u32 = 256u;
@@ -22,7 +27,7 @@ struct Params {
     pixels: u32,
     chunks: u32,
     n_percentiles: u32,
-    _pad0: u32,
+    visibility: f32,
     // Luminance weights (x, y, z), rounded to f32 as on the CPU; w = δ.
     weights: vec4<f32>,
     // Requested percentiles in [0, 100], up to 8.
@@ -37,11 +42,11 @@ struct Partial {
     zero: u32,
     out_of_gamut: u32,
     positive: u32,
-    _pad: u32,
+    visible: u32,
     min_positive: f32,
     max_positive: f32,
     sum_ln: f32,
-    _pad2: f32,
+    sum_ln_visible: f32,
 }
 
 struct Summary {
@@ -58,6 +63,9 @@ struct Summary {
     min_positive: f32,
     sum_ln: f32,
     percentiles: array<vec4<f32>, 2>,
+    visible: u32,
+    sum_ln_visible: f32,
+    _pad: vec2<u32>,
 }
 
 @group(0) @binding(0) var<storage, read> rgb: array<f32>;
@@ -66,10 +74,11 @@ struct Summary {
 @group(0) @binding(3) var<storage, read_write> histogram: array<atomic<u32>>;
 @group(0) @binding(4) var<storage, read_write> summary: Summary;
 
-var<workgroup> s_count: array<array<u32, 7>, WG>;
+var<workgroup> s_count: array<array<u32, 8>, WG>;
 var<workgroup> s_min: array<f32, WG>;
 var<workgroup> s_max: array<f32, WG>;
 var<workgroup> s_sum: array<f32, WG>;
+var<workgroup> s_vsum: array<f32, WG>;
 
 fn is_nan_bits(b: u32) -> bool {
     return (b & 0x7fffffffu) > 0x7f800000u;
@@ -80,11 +89,12 @@ fn reduce_chunks(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation
     let start = wg.x * CHUNK;
     let end = min(start + CHUNK, params.pixels);
     let w = params.weights;
-    // nan, inf, negative, denormal, zero, out_of_gamut, positive
-    var n = array<u32, 7>(0u, 0u, 0u, 0u, 0u, 0u, 0u);
+    // nan, inf, negative, denormal, zero, out_of_gamut, positive, visible
+    var n = array<u32, 8>(0u, 0u, 0u, 0u, 0u, 0u, 0u, 0u);
     var min_p = bitcast<f32>(0x7f800000u);
     var max_p = -bitcast<f32>(0x7f800000u);
     var sum = 0.0;
+    var vsum = 0.0;
     for (var k = 0u; k < CHUNK / WG; k++) {
         let i = start + t + k * WG;
         if (i >= end) {
@@ -104,6 +114,10 @@ fn reduce_chunks(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation
             min_p = min(min_p, y);
             max_p = max(max_p, y);
             sum += log(w.w + y);
+            if (y >= params.visibility) {
+                n[7] += 1u;
+                vsum += log(y);
+            }
         } else if (is_nan_bits(bitcast<u32>(c.x)) || is_nan_bits(bitcast<u32>(c.y))
             || is_nan_bits(bitcast<u32>(c.z))) {
             n[0] += 1u;
@@ -132,22 +146,24 @@ fn reduce_chunks(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation
     s_min[t] = min_p;
     s_max[t] = max_p;
     s_sum[t] = sum;
+    s_vsum[t] = vsum;
     workgroupBarrier();
     for (var s = WG / 2u; s > 0u; s = s / 2u) {
         if (t < s) {
-            for (var j = 0u; j < 7u; j++) {
+            for (var j = 0u; j < 8u; j++) {
                 s_count[t][j] += s_count[t + s][j];
             }
             s_min[t] = min(s_min[t], s_min[t + s]);
             s_max[t] = max(s_max[t], s_max[t + s]);
             s_sum[t] = s_sum[t] + s_sum[t + s];
+            s_vsum[t] = s_vsum[t] + s_vsum[t + s];
         }
         workgroupBarrier();
     }
     if (t == 0u) {
         let r = s_count[0];
-        partials[wg.x] = Partial(r[0], r[1], r[2], r[3], r[4], r[5], r[6], 0u,
-            s_min[0], s_max[0], s_sum[0], 0.0);
+        partials[wg.x] = Partial(r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7],
+            s_min[0], s_max[0], s_sum[0], s_vsum[0]);
     }
 }
 
@@ -169,6 +185,8 @@ fn summarize(@builtin(local_invocation_index) t: u32) {
             a.zero += p.zero;
             a.out_of_gamut += p.out_of_gamut;
             a.positive += p.positive;
+            a.visible += p.visible;
+            a.sum_ln_visible = a.sum_ln_visible + p.sum_ln_visible;
             a.min_positive = min(a.min_positive, p.min_positive);
             a.max_positive = max(a.max_positive, p.max_positive);
             a.sum_ln = a.sum_ln + p.sum_ln;
@@ -214,6 +232,8 @@ fn summarize(@builtin(local_invocation_index) t: u32) {
         summary.max = hi;
         summary.min_positive = select(0.0, a.min_positive, a.positive > 0u);
         summary.sum_ln = a.sum_ln;
+        summary.visible = a.visible;
+        summary.sum_ln_visible = a.sum_ln_visible;
     }
     for (var i = 0u; i < params.n_percentiles; i++) {
         let p = clamp(params.percentiles[i / 4u][i % 4u], 0.0, 100.0);

@@ -16,6 +16,13 @@
 //! - Subnormal results may be flushed to zero by a device (lavapipe keeps
 //!   them); such pixels are then counted as zero, not as denormal.
 //!
+//! The adapting field (`eyelight_image::LuminanceStats::adapting`, the
+//! luminance the eye adapts to): the pass counts the pixels at or above the
+//! default visibility threshold (`eyelight_image::stats::visibility_threshold`,
+//! compared in f32 as on the CPU) and sums their `ln Y` in the same f32 tree;
+//! [`GpuLuminanceStats::adapting`] is made from them by the CPU's own
+//! `eyelight_image::stats::adapting_luminance`.
+//!
 //! Reruns on the same adapter and driver give the same bits: no float
 //! atomics, only u32 histogram atomics and fixed-order reductions. Counts
 //! are u32 on the device: frames are limited to [`MAX_PIXELS`].
@@ -40,6 +47,11 @@ pub const MAX_PIXELS: u32 = 1 << 24;
 /// The percentiles every frame reports.
 pub const PERCENTILES: [f32; 7] = [1.0, 5.0, 25.0, 50.0, 75.0, 95.0, 99.0];
 
+/// The visibility threshold of the adapting field, f32 (the CPU's default).
+fn visibility() -> f32 {
+    eyelight_image::StatsOptions::default().visibility_f32()
+}
+
 /// The shader source, validated by the crate's naga test.
 pub const SHADER: &str = include_str!("luminance.wgsl");
 
@@ -49,7 +61,7 @@ struct Params {
     pixels: u32,
     chunks: u32,
     n_percentiles: u32,
-    _pad0: u32,
+    visibility: f32,
     weights: [f32; 4],
     percentiles: [f32; 8],
 }
@@ -70,6 +82,9 @@ struct Summary {
     min_positive: f32,
     sum_ln: f32,
     percentiles: [f32; 8],
+    visible: u32,
+    sum_ln_visible: f32,
+    _pad: [u32; 2],
 }
 
 const SUMMARY_BYTES: u64 = std::mem::size_of::<Summary>() as u64;
@@ -93,6 +108,13 @@ pub struct GpuLuminanceStats {
     /// `exp(mean(ln(δ + L)))` over finite pixels; `δ` when there are none.
     pub log_average: f64,
     pub delta: f64,
+    /// Pixels at or above the visibility threshold.
+    pub visible: u64,
+    /// The adapting luminance: `exp(mean(ln L))` over the visible pixels,
+    /// the log-average when none is.
+    pub adapting: f64,
+    /// The visibility threshold (cd/m², f32-rounded).
+    pub visibility: f64,
     /// The values of [`PERCENTILES`], in that order.
     pub percentiles: [f64; 7],
 }
@@ -116,6 +138,9 @@ impl GpuLuminanceStats {
             min_positive: self.min_positive,
             log_average: self.log_average,
             delta: self.delta,
+            visible: self.visible,
+            adapting: self.adapting,
+            visibility: self.visibility,
             histogram,
         }
     }
@@ -303,7 +328,7 @@ impl LuminanceStatsPass {
             pixels,
             chunks: pixels.div_ceil(CHUNK),
             n_percentiles: PERCENTILES.len() as u32,
-            _pad0: 0,
+            visibility: visibility(),
             weights: [w[0], w[1], w[2], delta as f32],
             percentiles: p,
         };
@@ -347,6 +372,12 @@ impl LuminanceStatsPass {
         }
         let (nan, inf) = (s.nan as u64, s.inf as u64);
         let finite = pixels as u64 - nan - inf;
+        let log_average = if finite > 0 {
+            let sum = s.sum_ln as f64 + s.zero as f64 * ln(delta);
+            libm::exp(sum / finite as f64)
+        } else {
+            delta
+        };
         let mut percentiles = [0.0; 7];
         for (o, &v) in percentiles.iter_mut().zip(&s.percentiles) {
             *o = v as f64;
@@ -363,13 +394,15 @@ impl LuminanceStatsPass {
             min: s.min as f64,
             max: s.max as f64,
             min_positive: s.min_positive as f64,
-            log_average: if finite > 0 {
-                let sum = s.sum_ln as f64 + s.zero as f64 * ln(delta);
-                libm::exp(sum / finite as f64)
-            } else {
-                delta
-            },
+            log_average,
             delta,
+            visible: s.visible as u64,
+            adapting: eyelight_image::stats::adapting_luminance(
+                s.visible as u64,
+                s.sum_ln_visible as f64,
+                log_average,
+            ),
+            visibility: visibility() as f64,
             percentiles,
         })
     }

@@ -150,7 +150,9 @@ pub struct VisualState {
 /// What [`VisualSystem::measure`] leaves for the next steps of the frame.
 struct Measured {
     stats: GpuLuminanceStats,
-    scotopic: Option<f64>,
+    /// The scotopic log-average and adapting luminance, for an operator
+    /// that reads rods.
+    scotopic: Option<(f64, f64)>,
     estimate: Option<Estimate>,
     white: Option<Xy>,
     balance: Mat3f,
@@ -578,7 +580,7 @@ impl VisualSystem {
         let scotopic = if self.operator.needs_scotopic() {
             Some(
                 self.wb
-                    .scotopic_log_average(&self.gpu, &self.wb_work_group, n, delta)?,
+                    .scotopic_means(&self.gpu, &self.wb_work_group, n, delta)?,
             )
         } else {
             None
@@ -602,7 +604,8 @@ impl VisualSystem {
             .as_mut()
             .ok_or_else(|| unsupported("adapt before measure in a frame".into()))?;
         let mut fs = frame_stats(&m.stats);
-        fs.scotopic_log_average = m.scotopic;
+        fs.scotopic_log_average = m.scotopic.map(|s| s.0);
+        fs.scotopic_adapting = m.scotopic.map(|s| s.1);
         m.adaptation = Some(match self.settings.adaptation {
             None => (static_adaptation(&fs), None),
             Some(kind) => {
@@ -651,7 +654,8 @@ impl VisualSystem {
             return Err(unsupported("present before adapt in a frame".into()));
         };
         let mut stats = frame_stats(&m.stats);
-        stats.scotopic_log_average = m.scotopic;
+        stats.scotopic_log_average = m.scotopic.map(|s| s.0);
+        stats.scotopic_adapting = m.scotopic.map(|s| s.1);
         let ctx = FrameContext {
             stats,
             adaptation,
@@ -741,6 +745,8 @@ pub fn frame_stats(s: &GpuLuminanceStats) -> FrameStats {
         min_positive: s.min_positive,
         delta: s.delta,
         scotopic_log_average: None,
+        adapting: s.adapting,
+        scotopic_adapting: None,
     }
 }
 

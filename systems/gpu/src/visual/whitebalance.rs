@@ -89,7 +89,9 @@ struct Params {
 #[derive(Clone, Copy, Pod, Zeroable)]
 struct Partial {
     n: u32,
-    _pad: [u32; 3],
+    /// `scotopic_chunks`: the pixels of the rods' adapting field.
+    visible: u32,
+    _pad: [u32; 2],
     max: [f32; 4],
     sum: [f32; 4],
 }
@@ -404,6 +406,22 @@ impl WhiteBalancePass {
         pixels: u32,
         delta: f64,
     ) -> Result<f64, GpuError> {
+        Ok(self.scotopic_means(ctx, group, pixels, delta)?.0)
+    }
+
+    /// The scotopic log-average ([`Self::scotopic_log_average`]) and the
+    /// rods' adapting luminance of the same pass, the mirror of
+    /// `eyelight_tonemap::pipeline::scotopic_means` at the default scotopic
+    /// visibility threshold (`eyelight_image::stats::scotopic_visibility_threshold`):
+    /// `exp(mean(ln V))` over the pixels with `V ≥` the threshold, the
+    /// log-average when none. Waits for the device.
+    pub fn scotopic_means(
+        &mut self,
+        ctx: &GpuContext,
+        group: &wgpu::BindGroup,
+        pixels: u32,
+        delta: f64,
+    ) -> Result<(f64, f64), GpuError> {
         if pixels == 0 || pixels > self.capacity {
             return Err(GpuError::Unsupported(format!(
                 "a frame of {pixels} pixels in a white-balance pass built for 1..={}",
@@ -417,7 +435,7 @@ impl WhiteBalancePass {
             power_kind: 0,
             power_int: 0,
             power: delta as f32,
-            clip: 0.0,
+            clip: eyelight_image::stats::scotopic_visibility_threshold() as f32,
             _pad: [0; 2],
             octave: [
                 (ws[0] as f32).to_bits(),
@@ -436,17 +454,23 @@ impl WhiteBalancePass {
             chunks,
             Some((&self.partials, chunks as u64 * PARTIAL_BYTES)),
         )?;
-        let (mut sum, mut n) = (0.0f64, 0u64);
+        let (mut sum, mut n, mut vis, mut nv) = (0.0f64, 0u64, 0.0f64, 0u64);
         for c in bytes.chunks_exact(PARTIAL_BYTES as usize) {
             let q: Partial = bytemuck::pod_read_unaligned(c);
             sum += q.sum[0] as f64;
             n += q.n as u64;
+            vis += q.sum[1] as f64;
+            nv += q.visible as u64;
         }
-        Ok(if n == 0 {
+        let log_average = if n == 0 {
             delta
         } else {
             libm::exp(sum / n as f64)
-        })
+        };
+        Ok((
+            log_average,
+            eyelight_image::stats::adapting_luminance(nv, vis, log_average),
+        ))
     }
 
     /// `reduce::power_mean` of the CPU: chunk results from the device,

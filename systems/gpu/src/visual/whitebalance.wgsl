@@ -202,6 +202,9 @@ fn fine_histogram(@builtin(global_invocation_id) gid: vec3<u32>,
 // in params.power). V is formed from c / 2 so that an f32 sum of huge
 // channels cannot overflow where the CPU's f64 one does not:
 // ln(delta + V) = ln 2 + ln(delta / 2 + V / 2).
+// The rods' adapting field besides (`scotopic_means` of the CPU): pixels
+// with V >= params.clip (the scotopic visibility threshold) are counted in
+// the partial's second word and their ln V summed in sum.y.
 @compute @workgroup_size(256)
 fn scotopic_chunks(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) t: u32) {
     let start = wg.x * CHUNK;
@@ -211,6 +214,8 @@ fn scotopic_chunks(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocati
     let delta = params.power;
     var n = 0u;
     var sum = 0.0;
+    var nv = 0u;
+    var vsum = 0.0;
     for (var k = 0u; k < CHUNK / WG; k++) {
         let i = start + t + k * WG;
         if (i >= end) {
@@ -244,10 +249,15 @@ fn scotopic_chunks(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocati
             }
             n += 1u;
             sum += 0.6931472 + log(0.5 * delta + h);
+            // h = V / 2: V >= floor as 2h >= floor (exact in f32).
+            if (2.0 * h >= params.clip) {
+                nv += 1u;
+                vsum += 0.6931472 + log(h);
+            }
         }
     }
     s_n[t] = n;
-    s_v[t] = vec3<f32>(sum, 0.0, 0.0);
+    s_v[t] = vec3<f32>(sum, vsum, f32(nv));
     workgroupBarrier();
     for (var s = WG / 2u; s > 0u; s = s / 2u) {
         if (t < s) {
@@ -257,6 +267,6 @@ fn scotopic_chunks(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocati
         workgroupBarrier();
     }
     if (t == 0u) {
-        partials[wg.x] = Partial(s_n[0], 0u, 0u, 0u, vec4<f32>(0.0), vec4<f32>(s_v[0], 0.0));
+        partials[wg.x] = Partial(s_n[0], u32(s_v[0].z), 0u, 0u, vec4<f32>(0.0), vec4<f32>(s_v[0], 0.0));
     }
 }

@@ -360,6 +360,39 @@ impl Scenario {
                 });
             }
         }
+        for track in &self.lights {
+            // A track part the light's kind does not use is refused.
+            let Some(light) = scene.light_index(&track.light).map(|i| &scene.lights[i]) else {
+                continue;
+            };
+            let unused = match light.kind {
+                crate::model::LightKind::Point if !track.direction.is_empty() => Some("direction"),
+                crate::model::LightKind::Directional if !track.position.is_empty() => {
+                    Some("position")
+                }
+                _ => None,
+            };
+            if let Some(field) = unused {
+                // The field's place in the file as it is on disk (the
+                // scene is checked after the text was parsed).
+                let text = std::fs::read_to_string(file).unwrap_or_default();
+                let (line, column) = locate(&text, field);
+                return Err(ScenarioError::Invalid {
+                    file: file.into(),
+                    line,
+                    column,
+                    field: field.to_owned(),
+                    message: format!(
+                        "light '{}' is a {} light: it has no {field}",
+                        shown(&track.light),
+                        match light.kind {
+                            crate::model::LightKind::Point => "point",
+                            _ => "directional",
+                        }
+                    ),
+                });
+            }
+        }
         for track in &self.objects {
             if !scene.has_object(&track.object) {
                 let mut names: Vec<&str> = scene.meshes.iter().map(|m| m.object.as_str()).collect();
@@ -373,7 +406,12 @@ impl Scenario {
                 });
             }
         }
-        if scene.cameras.get(self.camera.scene_camera).is_none() && self.camera.keys.is_empty() {
+        // Without keys the path is the scene camera's; with keys a scene
+        // camera other than the default supplies the near and far planes,
+        // so it must exist too.
+        if scene.cameras.get(self.camera.scene_camera).is_none()
+            && (self.camera.keys.is_empty() || self.camera.scene_camera != 0)
+        {
             return Err(ScenarioError::Unbound {
                 file: file.into(),
                 field: "camera",

@@ -232,6 +232,36 @@ impl RendererSettings {
         }
         range("iterations", self.iterations, 0, 64)?;
         range("rsm_size", self.rsm_size, 16, 1024)?;
+        // A setting nothing reads is refused, not ignored: `Off` renders no
+        // LPV, `Auto` replaces the LPV's shape with its choice.
+        let d = RendererSettings::default();
+        let shape = [
+            ("cascades", self.cascades != d.cascades),
+            ("grid", self.grid != d.grid),
+            ("iterations", self.iterations != d.iterations),
+            ("occlusion", self.occlusion != d.occlusion),
+            ("dampening", self.dampening != d.dampening),
+        ];
+        for (field, changed) in shape {
+            match self.gi {
+                Gi::Off if changed => {
+                    return Err((field, format!("{field}: applies to gi: Lpv or Auto only")))
+                }
+                Gi::Auto if changed => {
+                    return Err((
+                        field,
+                        format!("{field}: gi: Auto chooses it (set gi: Lpv to give it)"),
+                    ))
+                }
+                _ => {}
+            }
+        }
+        if self.gi == Gi::Off && self.rsm_size != d.rsm_size {
+            return Err((
+                "rsm_size",
+                "rsm_size: applies to gi: Lpv or Auto only".to_owned(),
+            ));
+        }
         match (self.lpv_budget, self.gi) {
             (None, _) => Ok(()),
             (Some(_), Gi::Off | Gi::Lpv) => Err((

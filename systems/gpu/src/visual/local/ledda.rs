@@ -164,11 +164,11 @@ impl LeddaGpu {
         let curve = LeddaCurve::new(&self.params);
         let gamma = self.gamma;
         let delta = ctx.stats.delta.clamp(f64::MIN_POSITIVE, 1.0);
-        let mean_cone = sane_adaptation(ctx.stats.log_average);
+        let mean_cone = sane_adaptation(ctx.stats.adapting);
         let mean_rod = sane_adaptation(
             ctx.stats
-                .scotopic_log_average
-                .unwrap_or(ctx.stats.log_average * d65_scotopic_ratio()),
+                .scotopic_adapting
+                .unwrap_or(ctx.stats.adapting * d65_scotopic_ratio()),
         );
         let ws = eyelight_color::luminance::REC709_SCOTOPIC.map(|w| w as f32);
         let wy = luminance_weights();

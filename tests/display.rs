@@ -1,0 +1,171 @@
+//! Contract: what the walkthrough displays, measured on every committed
+//! scenario through the world and the GPU renderer (lavapipe in CI; small
+//! frames and a 10 Hz tick to keep CI time small — the adaptation models
+//! integrate any step).
+//!
+//! - Once adapted, detail is kept: no frame whose eye has been adapted for
+//!   3 s (cone state within 0.5 EV of the stimulus, the adapting luminance,
+//!   at every tick of the preceding 3 s) has more than 2 % of its pixels
+//!   clipped (every channel ≥ 254) or more than 2 % crushed to black (every
+//!   channel ≤ 1) where the HDR frame is at or above the eye's detection
+//!   threshold (`eyelight::world::visual::extremes`).
+//! - Transients still show: the corridor's doorway glares (clipped) while
+//!   the eye is dark-adapted; the bedroom goes dark when the lamp goes off
+//!   and the room reappears as the eye adapts.
+//! - Metering is the field the eye sees: the same scenario at another size
+//!   or aspect meters within 0.25 EV of the scenario's own aspect.
+//!
+//! No adapter is a failure, not a skip.
+
+use std::path::{Path, PathBuf};
+
+use eyelight::renderer::{gi_settings_of, GpuRenderer};
+use eyelight::world::{self, visual, Walkthrough};
+use eyelight_scene::scenario::StepNs;
+
+fn scenarios() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenarios");
+    let mut v: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "ron"))
+        .collect();
+    v.sort();
+    assert!(v.len() >= 5, "{v:?}");
+    v
+}
+
+/// One tick as the test reads it.
+#[derive(Clone, Debug)]
+struct Row {
+    t_s: f64,
+    adapting: f64,
+    cone: f64,
+    clipped: f64,
+    crushed: f64,
+    /// Mean display code over pixels and channels.
+    mean_code: f64,
+}
+
+/// The scenario at `w`×`h`, `ticks` ticks (all when `None`) of `step_ns`
+/// (the scenario's when `None`).
+fn walk(file: &Path, w: u32, h: u32, step_ns: Option<u64>, ticks: Option<u64>) -> Vec<Row> {
+    let (mut scenario, scene) = world::load(file).unwrap();
+    if let Some(s) = step_ns {
+        scenario.step_ns = StepNs(s);
+    }
+    scenario.resolution.width = w;
+    scenario.resolution.height = h;
+    let gi = gi_settings_of(&scenario.stages.renderer);
+    let renderer = GpuRenderer::with_gi(&scene, w, h, gi).unwrap_or_else(|e| panic!("{e:#}"));
+    let n = ticks.unwrap_or(scenario.ticks()).min(scenario.ticks());
+    let mut walk = Walkthrough::new(scenario, scene, Box::new(renderer)).unwrap();
+    let mut rows = Vec::new();
+    for _ in 0..n {
+        let r = walk.step().unwrap();
+        let d = walk.displayed();
+        let hdr = &walk.rendered().unwrap().pixels;
+        let x = visual::extremes(&d.pixels, hdr, r.eye.threshold);
+        let sum: u64 = d.pixels.iter().flatten().map(|&c| c as u64).sum();
+        rows.push(Row {
+            t_s: r.t_ns as f64 * 1e-9,
+            adapting: r.measurement.adapting,
+            cone: r.eye.cone,
+            clipped: x.clipped,
+            crushed: x.crushed,
+            mean_code: sum as f64 / (3 * d.pixels.len()) as f64,
+        });
+    }
+    rows
+}
+
+/// Whether the eye at row `i` has been adapted for 3 s.
+fn adapted(rows: &[Row], i: usize) -> bool {
+    let t = rows[i].t_s;
+    t >= 3.0 - 1e-9
+        && rows[..=i]
+            .iter()
+            .filter(|r| r.t_s >= t - 3.0 - 1e-9)
+            .all(|r| (r.cone / r.adapting).log2().abs() <= 0.5)
+}
+
+#[test]
+fn every_committed_scenario_keeps_detail_once_adapted_and_shows_its_transients() {
+    for file in scenarios() {
+        let name = file.file_stem().unwrap().to_string_lossy().to_string();
+        let rows = walk(&file, 64, 36, Some(100_000_000), None);
+        let checked: Vec<&Row> = (0..rows.len())
+            .filter(|&i| adapted(&rows, i))
+            .map(|i| &rows[i])
+            .collect();
+        let worst = |f: fn(&Row) -> f64| checked.iter().map(|r| f(r)).fold(0.0, f64::max);
+        eprintln!(
+            "{name}: {} of {} ticks adapted for 3 s; worst clipped {:.4}, crushed {:.4}",
+            checked.len(),
+            rows.len(),
+            worst(|r| r.clipped),
+            worst(|r| r.crushed)
+        );
+        assert!(!checked.is_empty(), "{name}: no tick adapted for 3 s");
+        for r in &checked {
+            assert!(
+                r.clipped <= 0.02 && r.crushed <= 0.02,
+                "{name} at {:.1} s: {:.1} % clipped, {:.1} % crushed (adapting {:.3e}, cone {:.3e})",
+                r.t_s,
+                100.0 * r.clipped,
+                100.0 * r.crushed,
+                r.adapting,
+                r.cone
+            );
+        }
+        let at = |t: f64| rows.iter().find(|r| r.t_s >= t - 1e-9).unwrap();
+        match name.as_str() {
+            "corridor" => {
+                // Walking out of the dark corridor: a glaring doorway, the
+                // eye still far below the stimulus.
+                let glare = rows
+                    .iter()
+                    .filter(|r| r.cone < r.adapting / 4.0)
+                    .map(|r| r.clipped)
+                    .fold(0.0, f64::max);
+                eprintln!("corridor: most clipped while dark-adapted {glare:.3}");
+                assert!(glare >= 0.10, "corridor: no glare ({glare})");
+            }
+            "bedroom" => {
+                // Lamp off at 4 s: dark, then the room reappears.
+                let (before, after, end) = (at(3.9), at(4.3), rows.last().unwrap());
+                eprintln!(
+                    "bedroom: mean code {:.1} at 3.9 s, {:.1} at 4.3 s, {:.1} at the end",
+                    before.mean_code, after.mean_code, end.mean_code
+                );
+                assert!(after.mean_code < 0.25 * before.mean_code);
+                assert!(end.mean_code > 3.0 * after.mean_code.max(1.0));
+            }
+            _ => {}
+        }
+    }
+}
+
+#[test]
+fn metering_is_the_same_at_another_size_or_aspect() {
+    for name in ["cornell", "corridor"] {
+        let file = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("assets/scenarios")
+            .join(format!("{name}.ron"));
+        let (scenario, _) = world::load(&file).unwrap();
+        let (w, h) = (scenario.resolution.width, scenario.resolution.height);
+        // The scenario's aspect at 160 pixels wide, then wider, square and
+        // taller frames.
+        let own = (160, (160 * h / w).max(1));
+        let base = walk(&file, own.0, own.1, None, Some(1))[0].adapting;
+        for (sw, sh) in [(160, 90), (160, 160), (90, 160), (96, 54)] {
+            let m = walk(&file, sw, sh, None, Some(1))[0].adapting;
+            let ev = (m / base).log2();
+            eprintln!("{name}: {sw}×{sh} meters {m:.4e} ({ev:+.3} EV from {own:?})");
+            assert!(
+                ev.abs() <= 0.25,
+                "{name} at {sw}×{sh}: {m:e} is {ev:+.2} EV from {base:e} at {own:?}"
+            );
+        }
+    }
+}
