@@ -19,6 +19,7 @@ pub const TONEMAP_OPERATORS: &[&str] = &[
     "durand",
     "naka-rushton",
     "mesopic",
+    "photographic",
     "pattanaik",
     "ledda",
     "hable",
