@@ -257,10 +257,15 @@ fn every_field_of_a_scenario_is_read_or_refused() {
             (Expect::Read, Err(e)) => panic!("{field}: refused: {e:#}"),
             (Expect::Refused(needle), Err(e)) => {
                 let msg = format!("{e:#}");
-                assert!(msg.contains(needle), "{field}: refused without naming '{needle}': {msg}");
+                assert!(
+                    msg.contains(needle),
+                    "{field}: refused without naming '{needle}': {msg}"
+                );
                 assert!(!msg.contains('\n'), "{field}: more than one line: {msg}");
             }
-            (Expect::Refused(needle), Ok(_)) => panic!("{field}: not refused (expected '{needle}')"),
+            (Expect::Refused(needle), Ok(_)) => {
+                panic!("{field}: not refused (expected '{needle}')")
+            }
         }
     }
 }

@@ -486,8 +486,14 @@ fn bad_settings_are_one_clear_error() {
             .expect("refused")
             .to_string()
     };
-    // Every operator of the CPU crate runs on the GPU.
-    let mut cpu: Vec<&str> = eyelight_tonemap::OPERATORS.to_vec();
+    // Every operator of the CPU crate runs on the GPU, except the
+    // walkthrough's display model `photographic`, which the world's eye
+    // runs on the CPU (its GPU port is still to do).
+    let mut cpu: Vec<&str> = eyelight_tonemap::OPERATORS
+        .iter()
+        .copied()
+        .filter(|&o| o != "photographic")
+        .collect();
     let mut gpu: Vec<&str> = GPU_OPERATORS.to_vec();
     cpu.sort_unstable();
     gpu.sort_unstable();

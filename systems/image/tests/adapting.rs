@@ -56,7 +56,11 @@ fn a_uniform_frame_meters_as_its_luminance() {
     // eye in the dark), still its luminance up to δ.
     let s = stats(&vec![[1e-4; 3]; 5000]);
     assert_eq!(s.visible, 0);
-    assert!(rel(s.adapting, 1e-4 + DEFAULT_DELTA) < 1e-6, "{}", s.adapting);
+    assert!(
+        rel(s.adapting, 1e-4 + DEFAULT_DELTA) < 1e-6,
+        "{}",
+        s.adapting
+    );
 }
 
 #[test]

@@ -187,15 +187,20 @@ fn stages() -> impl Strategy<Value = Stages> {
                 (gi, cascades, grid, iterations, occlusion, dampening, rsm_size),
                 downsample,
             )| {
+                // Without an LPV its shape keeps the defaults (a setting
+                // nothing reads is refused).
+                let d = RendererSettings::default();
+                let pick = |v: u32, default: u32| if gi { v } else { default };
+                let flag = |v: bool, default: bool| if gi { v } else { default };
                 Stages {
                     renderer: RendererSettings {
                         gi: if gi { Gi::Lpv } else { Gi::Off },
-                        cascades,
-                        grid,
-                        iterations,
-                        occlusion,
-                        dampening,
-                        rsm_size,
+                        cascades: pick(cascades, d.cascades),
+                        grid: pick(grid, d.grid),
+                        iterations: pick(iterations, d.iterations),
+                        occlusion: flag(occlusion, d.occlusion),
+                        dampening: flag(dampening, d.dampening),
+                        rsm_size: pick(rsm_size, d.rsm_size),
                         lpv_budget: None,
                     },
                     adaptation: AdaptationSettings {

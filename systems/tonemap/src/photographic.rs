@@ -197,7 +197,11 @@ impl ToneMapper for Photographic {
             }
             let vs = (ws[0] * c[0] + ws[1] * c[1] + ws[2] * c[2]).max(0.0);
             let fc = curve(cs * y, iw2);
-            let fr = if rod_w > 0.0 { curve(rs * vs, iw2) } else { 0.0 };
+            let fr = if rod_w > 0.0 {
+                curve(rs * vs, iw2)
+            } else {
+                0.0
+            };
             let ld = (mes * fc + rod_w * fr).min(1.0);
             if ld.is_nan() || ld <= 0.0 {
                 return [0.0; 3];
@@ -261,7 +265,11 @@ mod tests {
             let a = key_of_adaptation(la);
             let want = a / (1.0 + a);
             for ch in out[0] {
-                assert!((ch as f64 - want).abs() < 2e-5, "{la}: {:?} vs {want}", out[0]);
+                assert!(
+                    (ch as f64 - want).abs() < 2e-5,
+                    "{la}: {:?} vs {want}",
+                    out[0]
+                );
             }
         }
     }
@@ -313,9 +321,17 @@ mod tests {
         let v = eyelight_color::scotopic([0.8, 0.1, 0.1]);
         let mut op = Photographic::default();
         // Scotopic (mes = 0): grey.
-        let night = run(&mut op, &[[red[0][0] * 1e-3, red[0][1] * 1e-3, red[0][2] * 1e-3]], 1e-3 * y, 1e-3 * v);
+        let night = run(
+            &mut op,
+            &[[red[0][0] * 1e-3, red[0][1] * 1e-3, red[0][2] * 1e-3]],
+            1e-3 * y,
+            1e-3 * v,
+        );
         let n = night[0];
-        assert!(n[0] > 0.0 && (n[0] - n[1]).abs() < 1e-6 && (n[1] - n[2]).abs() < 1e-6, "{n:?}");
+        assert!(
+            n[0] > 0.0 && (n[0] - n[1]).abs() < 1e-6 && (n[1] - n[2]).abs() < 1e-6,
+            "{n:?}"
+        );
         // Photopic: the red stays red.
         let day = run(&mut op, &red, y * 100.0, v * 100.0);
         assert!(day[0][0] > 2.0 * day[0][1], "{:?}", day[0]);
@@ -327,7 +343,10 @@ mod tests {
         for (cone, rod) in [(1e-3, 1e-3), (1.0, 0.8), (1e4, 8e3), (f64::NAN, 0.0)] {
             let out = run(&mut Photographic::default(), &px, cone, rod);
             for p in &out {
-                assert!(p.iter().all(|c| c.is_finite() && (0.0..=1.0).contains(c)), "{p:?}");
+                assert!(
+                    p.iter().all(|c| c.is_finite() && (0.0..=1.0).contains(c)),
+                    "{p:?}"
+                );
             }
         }
     }
@@ -335,9 +354,18 @@ mod tests {
     #[test]
     fn parameters_outside_their_range_are_refused() {
         let bad = [
-            PhotographicParams { key: Some(0.0), ..Default::default() },
-            PhotographicParams { white: 0.0, ..Default::default() },
-            PhotographicParams { blue_shift: 1.5, ..Default::default() },
+            PhotographicParams {
+                key: Some(0.0),
+                ..Default::default()
+            },
+            PhotographicParams {
+                white: 0.0,
+                ..Default::default()
+            },
+            PhotographicParams {
+                blue_shift: 1.5,
+                ..Default::default()
+            },
         ];
         for p in bad {
             assert!(p.validate().is_err(), "{p:?}");

@@ -80,7 +80,12 @@ fn coverage(a: f32) -> f32 {
 /// ([`eyelight_color::scotopic`]), in fixed chunks combined in order: the
 /// same bits for any thread count; `δ` when no pixel is finite.
 pub fn scotopic_log_average(px: &[[f32; 3]], delta: f64) -> f64 {
-    scotopic_means(px, delta, eyelight_image::stats::scotopic_visibility_threshold()).log_average
+    scotopic_means(
+        px,
+        delta,
+        eyelight_image::stats::scotopic_visibility_threshold(),
+    )
+    .log_average
 }
 
 /// The two scotopic statistics of a frame, one pass.
