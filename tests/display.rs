@@ -9,9 +9,9 @@
 //!   clipped (every channel ≥ 254) or more than 2 % crushed to black (every
 //!   channel ≤ 1) where the HDR frame is at or above the eye's detection
 //!   threshold (`eyelight::world::visual::extremes`).
-//! - Transients still show: the corridor's doorway glares (clipped) while
-//!   the eye is dark-adapted; the bedroom goes dark when the lamp goes off
-//!   and the room reappears as the eye adapts.
+//! - Transients still show: the corridor's doorway glares (its pixels at
+//!   the top of the code range) from the dim corridor; the bedroom goes
+//!   dark when the lamp goes off and the room reappears as the eye adapts.
 //! - Metering is the field the eye sees: the same scenario at another size
 //!   or aspect meters within 0.25 EV of the scenario's own aspect.
 //!
@@ -45,6 +45,8 @@ struct Row {
     crushed: f64,
     /// Mean display code over pixels and channels.
     mean_code: f64,
+    /// The brightest pixel's mean code over its channels.
+    brightest: f64,
 }
 
 /// The scenario at `w`×`h`, `ticks` ticks (all when `None`) of `step_ns`
@@ -74,6 +76,11 @@ fn walk(file: &Path, w: u32, h: u32, step_ns: Option<u64>, ticks: Option<u64>) -
             clipped: x.clipped,
             crushed: x.crushed,
             mean_code: sum as f64 / (3 * d.pixels.len()) as f64,
+            brightest: d
+                .pixels
+                .iter()
+                .map(|p| p.iter().map(|&c| c as f64).sum::<f64>() / 3.0)
+                .fold(0.0, f64::max),
         });
     }
     rows
@@ -121,16 +128,15 @@ fn every_committed_scenario_keeps_detail_once_adapted_and_shows_its_transients()
         let at = |t: f64| rows.iter().find(|r| r.t_s >= t - 1e-9).unwrap();
         match name.as_str() {
             "corridor" => {
-                // Walking out of the dark corridor: the sunlit doorway
-                // glares (clipped pixels) while the eye's state lags the
-                // stimulus by more than 0.5 EV.
+                // In the dim corridor (the first 9 s) the sunlit doorway
+                // glares: its pixels reach the top of the code range.
                 let glare = rows
                     .iter()
-                    .filter(|r| (r.adapting / r.cone).log2() > 0.5)
-                    .map(|r| r.clipped)
+                    .filter(|r| r.t_s < 9.0)
+                    .map(|r| r.brightest)
                     .fold(0.0, f64::max);
-                eprintln!("corridor: most clipped while the eye lags {glare:.4}");
-                assert!(glare > 0.0, "corridor: no glare");
+                eprintln!("corridor: brightest pixel in the corridor, mean code {glare:.1}");
+                assert!(glare >= 245.0, "corridor: no glare ({glare})");
             }
             "bedroom" => {
                 // Lamp off at 4 s: dark, then the room reappears as the

@@ -89,7 +89,7 @@ impl PhotographicParams {
                 return Err(bad("key", k, "a finite number > 0"));
             }
         }
-        if !(self.white > 0.0) {
+        if self.white.is_nan() || self.white <= 0.0 {
             return Err(bad("white", self.white, "a number > 0 or inf"));
         }
         if !(0.0..=1.0).contains(&self.blue_shift) {
@@ -132,8 +132,11 @@ pub struct PhotographicFrame {
 /// `x` too large for the formula in f32.
 #[inline]
 pub fn curve(x: f32, inv_white2: f32) -> f32 {
-    if !(x < 1e18) {
-        return if x.is_nan() { 0.0 } else { 1.0 };
+    if x.is_nan() {
+        return 0.0;
+    }
+    if x >= 1e18 {
+        return 1.0;
     }
     (x * (1.0 + x * inv_white2) / (1.0 + x)).clamp(0.0, 1.0)
 }
