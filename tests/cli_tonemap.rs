@@ -34,15 +34,19 @@ fn reinhard_key_and_white_max_is_exactly_the_global_formula() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let src = read_image(&input, &ReadOptions::default()).unwrap();
     let dst = read_image(&out, &ReadOptions::default()).unwrap();
-    // The reference, in f64 from the input alone: log-average over finite pixels
-    // with negatives and denormals flushed, δ = 1e-6.
+    // The reference, in f64 from the input alone: the adapting luminance,
+    // the log-average over the pixels at or above the threshold of
+    // visibility (10^−2.86 scotopic cd/m² over V/Y of D65 white, compared
+    // in f32; Desk.exr is absolute), negatives and denormals flushed.
     let ys: Vec<f64> = src
         .pixels
         .iter()
         .map(|&p| luminance_f32(p))
         .map(|y| if y < f32::MIN_POSITIVE { 0.0 } else { y as f64 })
         .collect();
-    let lbar = (ys.iter().map(|y| (1e-6 + y).ln()).sum::<f64>() / ys.len() as f64).exp();
+    let floor = (10f64.powf(-2.86) / eyelight_color::scotopic([1.0, 1.0, 1.0])) as f32;
+    let visible: Vec<f64> = ys.iter().copied().filter(|&y| y as f32 >= floor).collect();
+    let lbar = (visible.iter().map(|y| y.ln()).sum::<f64>() / visible.len() as f64).exp();
     let lmax = ys.iter().cloned().fold(0.0, f64::max);
     let (scale, white) = (0.18 / lbar, 0.18 / lbar * lmax);
     let mut worst: f64 = 0.0;
@@ -451,10 +455,16 @@ fn gpu_gives_the_cpu_display_values_for_every_operator() {
         let tol = if local { 1e-3 } else { 1e-4 };
         assert!(worst <= tol, "{case:?}: max abs display difference {worst}");
     }
-    // Every operator runs on the GPU: nothing is left to refuse by name.
+    // Every operator runs on the GPU, except the walkthrough's display
+    // model `photographic`, which the world's eye runs on the CPU (its GPU
+    // port is still to do): nothing else is left to refuse by name.
     let mut all = eyelight_gpu::visual::GPU_OPERATORS.to_vec();
     all.sort_unstable();
-    let mut cpu = eyelight_tonemap::OPERATORS.to_vec();
+    let mut cpu: Vec<&str> = eyelight_tonemap::OPERATORS
+        .iter()
+        .copied()
+        .filter(|&o| o != "photographic")
+        .collect();
     cpu.sort_unstable();
     assert_eq!(all, cpu);
 }
