@@ -46,9 +46,10 @@ fn two_runs_give_identical_digests_at_every_tick() {
 /// at 16×9. Re-mint (print `digests(...)` and paste) only when the digest's
 /// coverage, the scenario, the test renderer or a model of the eye changes
 /// on purpose — and say which in the commit. (Last re-minted when the
-/// digests became chains over the ticks and the world digest took in the
-/// white balance's fast and slow cone responses.)
-const GOLDEN: (u64, u64) = (300, 0x8f0a_825a_55c9_3112);
+/// eye's stimulus became the adapting luminance, the log-average over the
+/// pixels at or above the threshold of visibility, instead of the
+/// log-average with δ, and the bedroom's operator became `photographic`.)
+const GOLDEN: (u64, u64) = (300, 0x333d_39f4_7cf7_2e8a);
 
 #[test]
 fn the_bedroom_walkthrough_matches_its_golden_digest() {
