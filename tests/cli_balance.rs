@@ -374,8 +374,11 @@ fn long_help_ends_with_the_readme_estimator_table() {
         from_help.contains("| grey-edge | `--sigma` | 1 |"),
         "{help}"
     );
-    let readme =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/commands/balance.md")).unwrap();
+    let readme = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/docs/commands/balance.md"
+    ))
+    .unwrap();
     assert_eq!(
         common::table_after(&readme, "<!-- balance-options -->"),
         from_help

@@ -383,7 +383,7 @@ fn catalogue_rows(f: &Fixtures) -> Vec<Row> {
     // What the scenario reader says.
     let ron_empty = "Expected opening `(` for struct `Scenario`";
     let ron_other = ron_empty;
-    let ron_truncated = "Expected comma";
+    let ron_truncated = "Expected opening `(`";
     // A file of another format named as a scenario (reference and sweep take
     // a glTF scene or, by its extension, a scenario).
     let other_ron = f.at("other.ron");

@@ -34,19 +34,16 @@ fn reinhard_key_and_white_max_is_exactly_the_global_formula() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let src = read_image(&input, &ReadOptions::default()).unwrap();
     let dst = read_image(&out, &ReadOptions::default()).unwrap();
-    // The reference, in f64 from the input alone: the adapting luminance,
-    // the log-average over the pixels at or above the threshold of
-    // visibility (10^−2.86 scotopic cd/m² over V/Y of D65 white, compared
-    // in f32; Desk.exr is absolute), negatives and denormals flushed.
+    // The reference, in f64 from the input alone: log-average over finite pixels
+    // with negatives and denormals flushed, δ = 1e-6 (a still image keeps
+    // Reinhard et al. 2002's key statistic: docs/display.md).
     let ys: Vec<f64> = src
         .pixels
         .iter()
         .map(|&p| luminance_f32(p))
         .map(|y| if y < f32::MIN_POSITIVE { 0.0 } else { y as f64 })
         .collect();
-    let floor = (10f64.powf(-2.86) / eyelight_color::scotopic([1.0, 1.0, 1.0])) as f32;
-    let visible: Vec<f64> = ys.iter().copied().filter(|&y| y as f32 >= floor).collect();
-    let lbar = (visible.iter().map(|y| y.ln()).sum::<f64>() / visible.len() as f64).exp();
+    let lbar = (ys.iter().map(|y| (1e-6 + y).ln()).sum::<f64>() / ys.len() as f64).exp();
     let lmax = ys.iter().cloned().fold(0.0, f64::max);
     let (scale, white) = (0.18 / lbar, 0.18 / lbar * lmax);
     let mut worst: f64 = 0.0;
@@ -395,8 +392,11 @@ fn long_help_ends_with_the_readme_table_and_short_help_is_one_line_per_option() 
         from_help.contains("| ledda | `--display-white` | 125 |"),
         "{help}"
     );
-    let readme =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/commands/tonemap.md")).unwrap();
+    let readme = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/docs/commands/tonemap.md"
+    ))
+    .unwrap();
     assert_eq!(
         common::table_after(&readme, "<!-- tonemap-options -->"),
         from_help

@@ -36,20 +36,19 @@ fn a_light_switched_off_is_followed_slowly_and_a_cut_snaps() {
     for _ in 0..120 {
         rows.push(w.step().unwrap());
     }
-    // Adapted: the cone level equals the frame's log-average (to rounding).
-    let adapted = |r: &eyelight::world::TickRecord| {
-        (r.eye.cone / r.measurement.log_average - 1.0).abs() < 1e-12
-    };
+    // Adapted: the cone level equals the frame's adapting luminance (to rounding).
+    let adapted =
+        |r: &eyelight::world::TickRecord| (r.eye.cone / r.measurement.adapting - 1.0).abs() < 1e-12;
     assert!(adapted(&rows[0]), "tick 0 starts adapted");
     // The lamp is off from the first tick at or after 0.5 s.
     let off = rows.iter().position(|r| r.t_ns >= 500_000_000).unwrap();
-    assert!(rows[off].measurement.log_average < rows[off - 1].measurement.log_average);
+    assert!(rows[off].measurement.adapting < rows[off - 1].measurement.adapting);
     for r in &rows[off..] {
         if r.t_ns >= 1_500_000_000 {
             break;
         }
         assert!(
-            r.eye.cone > r.measurement.log_average,
+            r.eye.cone > r.measurement.adapting,
             "tick {}: the eye should still be light-adapted",
             r.tick
         );
@@ -60,7 +59,7 @@ fn a_light_switched_off_is_followed_slowly_and_a_cut_snaps() {
     assert_eq!(rows.iter().filter(|r| r.cut).count(), 1);
     assert!(adapted(&rows[cut]), "the cut tick snaps");
     assert!(
-        rows[cut - 1].eye.cone > 1.01 * rows[cut - 1].measurement.log_average,
+        rows[cut - 1].eye.cone > 1.01 * rows[cut - 1].measurement.adapting,
         "the tick before the cut still lags"
     );
 }

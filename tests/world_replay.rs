@@ -411,8 +411,8 @@ proptest! {
     /// (8-bit rounding), `m₁₂₀ ≤ (m₆₀ + 1)/2 + 1`. Cases whose largest
     /// 60 Hz step is under 4 codes are set aside (too small to tell). A cut
     /// snaps: the cut tick is adapted to its own frame, as tick 0 is (cone
-    /// level = the frame's log-average for the exponential model, whose
-    /// fixed point that is).
+    /// level = the frame's adapting luminance for the exponential model,
+    /// whose fixed point that is).
     #[test]
     fn a_smooth_change_is_bounded_per_second_and_a_cut_snaps(
         keys in prop::collection::vec(position(), 3),
@@ -431,13 +431,13 @@ proptest! {
         let rows = run_text(&text_of(&keys, &dimmer, "", &[cut], "exponential", 16_666_667), &scene);
         let c = rows.iter().position(|(r, _)| r.cut).expect("a cut tick");
         let r = &rows[c].0;
-        prop_assert!((r.eye.cone / r.measurement.log_average - 1.0).abs() < 1e-12);
-        prop_assert!((rows[0].0.eye.cone / rows[0].0.measurement.log_average - 1.0).abs() < 1e-12);
+        prop_assert!((r.eye.cone / r.measurement.adapting - 1.0).abs() < 1e-12);
+        prop_assert!((rows[0].0.eye.cone / rows[0].0.measurement.adapting - 1.0).abs() < 1e-12);
     }
 
     /// 60 Hz and 120 Hz agree at equal times, within a tolerance derived
     /// from the model. The exponential model's step is the exact solution
-    /// of `dx/dt = (g − x)/τ` (`x = ln A`, `g` the ln log-average of the
+    /// of `dx/dt = (g − x)/τ` (`x = ln A`, `g` the ln adapting luminance of the
     /// tick's frame, held over the step; `τ` 0.5 s brightening, 2 s
     /// darkening). A 60 Hz step is therefore two 120 Hz half-steps towards
     /// the same `g₆₀(k)` (the solution never crosses `g`, so the branch of
@@ -458,7 +458,7 @@ proptest! {
         let scene = cornell();
         let at = |step| run_text(&text_of(&keys, &dimmer, "", &[], "exponential", step), &scene);
         let (r60, r120) = (at(16_666_667), at(8_333_333));
-        let g = |r: &TickRecord| r.measurement.log_average.ln();
+        let g = |r: &TickRecord| r.measurement.adapting.ln();
         let mut tol: f64 = 0.0;
         for (k, (r, _)) in r60.iter().enumerate() {
             let Some((s, _)) = r120.get(2 * k) else { break };
@@ -478,9 +478,9 @@ proptest! {
 
     /// The adaptation never overshoots the stimulus it follows: each tick
     /// moves the cone level from where it was towards the frame's
-    /// log-average and never past it, under generated switches, dimmer
-    /// tracks and camera paths, for the models that follow the log-average
-    /// (the engine model follows the metered exposure instead).
+    /// adapting luminance and never past it, under generated switches,
+    /// dimmer tracks and camera paths, for the models that follow it (the
+    /// engine model follows the metered exposure instead).
     #[test]
     fn adaptation_never_overshoots_its_stimulus(
         keys in prop::collection::vec(position(), 3),
@@ -491,7 +491,7 @@ proptest! {
         let switches = format!("Off({off}), On({on})");
         let rows = run_text(&text_of(&keys, &dimmer, &switches, &[], MODELS[m], 16_666_667), &scene);
         for w in rows.windows(2) {
-            let (a, s, b) = (w[0].0.eye.cone, w[1].0.measurement.log_average, w[1].0.eye.cone);
+            let (a, s, b) = (w[0].0.eye.cone, w[1].0.measurement.adapting, w[1].0.eye.cone);
             let (lo, hi) = (a.min(s), a.max(s));
             let slack = 1e-9 * hi;
             prop_assert!(

@@ -25,15 +25,18 @@ impl<'a> Frame<'a> {
     }
 }
 
-/// The adaptation state of a still frame: its own adapting luminances,
-/// photopic and scotopic (the log-averages over the visible pixels,
-/// [`eyelight_image::LuminanceStats::adapting`]; the scotopic one when the
-/// statistics hold it, else the photopic one times the D65 ratio `V/Y`,
-/// [`eyelight_eye::d65_scotopic_ratio`]). The temporal models of the
-/// adaptation crate supply the state per tick instead, so that every
-/// operator follows the eye's state.
+/// The adaptation state of a still frame: its own log-averages of photopic
+/// and scotopic luminance (the scotopic one, when the statistics hold it;
+/// else the photopic one times the D65 ratio `V/Y`,
+/// [`eyelight_eye::d65_scotopic_ratio`]), as Reinhard et al. 2002 define the
+/// key of a photograph. A still image's unit is not known to be cd/m², so
+/// the absolute threshold of visibility that the walkthrough's adapting
+/// luminance ([`eyelight_image::LuminanceStats::adapting`]) uses does not
+/// apply here. The temporal models of the adaptation crate supply the state
+/// per tick instead (from the adapting luminance), so that every operator
+/// follows the eye's state.
 pub fn static_adaptation(stats: &FrameStats) -> AdaptationLuminance {
-    AdaptationLuminance::from_log_averages(stats.adapting, stats.scotopic_adapting)
+    AdaptationLuminance::from_log_averages(stats.log_average, stats.scotopic_log_average)
 }
 
 /// Everything an operator reads besides the pixels.

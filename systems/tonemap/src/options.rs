@@ -952,7 +952,12 @@ mod tests {
     fn the_table_has_a_row_per_operator_and_option_it_reads() {
         let t = defaults_table();
         let rows = OPTIONS.iter().map(|o| o.readers.len()).sum::<usize>();
-        assert_eq!(t.lines().count(), 2 + rows);
+        // An operator that reads no option gets one `(none)` row.
+        let bare = OPERATORS
+            .iter()
+            .filter(|&&op| OPTIONS.iter().all(|o| o.reader(op).is_none()))
+            .count();
+        assert_eq!(t.lines().count(), 2 + rows + bare);
         assert!(t.contains("| reinhard | `--white` | inf |"));
         assert!(t.contains("| hable | `--white` | 11.2 |"));
         assert!(t.contains("| durand | `--sigma-spatial` | 0.02 |"));
