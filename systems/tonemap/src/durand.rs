@@ -147,7 +147,7 @@ impl ToneMapper for Durand {
             5.0
         };
         let k = if hi > lo { c.log10() / (hi - lo) } else { 1.0 };
-        let (la, a) = (ctx.stats.adapting, ctx.adaptation.cone);
+        let (la, a) = (ctx.stats.log_average, ctx.adaptation.cone);
         let shift = if la > 0.0 && a > 0.0 && la.is_finite() && a.is_finite() {
             (la.log10() - a.log10()) as f32
         } else {

@@ -117,7 +117,7 @@ impl DurandGpu {
         enc: &mut wgpu::CommandEncoder,
         ctx: &FrameContext,
     ) {
-        let (la, a) = (ctx.stats.adapting, ctx.adaptation.cone);
+        let (la, a) = (ctx.stats.log_average, ctx.adaptation.cone);
         let shift = if la > 0.0 && a > 0.0 && la.is_finite() && a.is_finite() {
             (la.log10() - a.log10()) as f32
         } else {
