@@ -100,6 +100,32 @@ impl Default for MesopicParams {
 /// `mes` of a photopic adaptation luminance (cd/m²), [`eyelight_eye::mesopic`].
 pub use eyelight_eye::mesopic::mesopic_factor;
 
+/// The mesopic mix of one pixel at display luminance `ld`: the cones'
+/// colour `cc` weighted by the mesopic factor `mes`, plus the rods'
+/// achromatic response `gray` (already weighted by `1 − mes`) in the rod
+/// tint, brought into gamut at `ld`; grey `ld` when the colour overflowed
+/// (a hugely out-of-gamut input). Shared by `mesopic` and `photographic`.
+#[inline]
+pub(crate) fn mix_rods(
+    cc: [f32; 3],
+    gray: f32,
+    mes: f32,
+    tint: [f32; 3],
+    ld: f32,
+    gamut: Gamut,
+) -> [f32; 3] {
+    let mixed = [
+        mes * cc[0] + gray * tint[0],
+        mes * cc[1] + gray * tint[1],
+        mes * cc[2] + gray * tint[2],
+    ];
+    if mixed.iter().all(|v| v.is_finite()) {
+        into_gamut(mixed, ld, gamut)
+    } else {
+        [ld; 3]
+    }
+}
+
 /// The rod colour of unit luminance for a blue-shift strength `b` in [0, 1].
 pub fn rod_tint(b: f64) -> [f64; 3] {
     let b = if b.is_nan() { 0.0 } else { b.clamp(0.0, 1.0) };
@@ -205,18 +231,7 @@ impl ToneMapper for Mesopic {
                 return [0.0; 3];
             }
             let cc = restore_color(c, y, ld, &cone_opts);
-            let gray = ld * rod_w;
-            let mixed = [
-                mes * cc[0] + gray * tint[0],
-                mes * cc[1] + gray * tint[1],
-                mes * cc[2] + gray * tint[2],
-            ];
-            if mixed.iter().all(|v| v.is_finite()) {
-                into_gamut(mixed, ld, gamut)
-            } else {
-                // An overflowed colour ratio (a hugely out-of-gamut input): grey.
-                [ld; 3]
-            }
+            mix_rods(cc, ld * rod_w, mes, tint, ld, gamut)
         };
         let scotopic = |c: [f32; 3]| (ws[0] * c[0] + ws[1] * c[1] + ws[2] * c[2]).max(0.0);
         let valid = |y: f32| (f32::MIN_POSITIVE..=f32::MAX).contains(&y);

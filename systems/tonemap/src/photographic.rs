@@ -44,10 +44,10 @@
 
 use eyelight_color::{luminance::REC709_SCOTOPIC, luminance_f32};
 
-use crate::color::{into_gamut, restore_color, ColorOptions, Gamut};
+use crate::color::{restore_color, ColorOptions, Gamut};
 use crate::curves::map_pixels;
 use crate::frame::{Frame, FrameContext};
-use crate::mesopic::{mesopic_factor, rod_tint};
+use crate::mesopic::{mesopic_factor, mix_rods, rod_tint};
 use crate::params::InvalidParameter;
 use crate::ToneMapper;
 
@@ -214,17 +214,7 @@ impl ToneMapper for Photographic {
             } else {
                 [0.0; 3]
             };
-            let gray = fr * rod_w;
-            let mixed = [
-                mes * cc[0] + gray * tint[0],
-                mes * cc[1] + gray * tint[1],
-                mes * cc[2] + gray * tint[2],
-            ];
-            if mixed.iter().all(|v| v.is_finite()) {
-                into_gamut(mixed, ld, gamut)
-            } else {
-                [ld; 3]
-            }
+            mix_rods(cc, fr * rod_w, mes, tint, ld, gamut)
         });
     }
 }
