@@ -697,6 +697,19 @@ pub fn fit_to_scene(
     Ok(Some(g))
 }
 
+/// The GPU renderer settings of a walkthrough: the scenario's
+/// `stages.renderer` ([`gi_settings_of`]) with the cells fitted to `scene`
+/// from the camera at tick 0 ([`fit_to_scene`]) — one derivation for
+/// `eyelight run`, the world's cascade snapping and the tests, so the
+/// renderer and the world agree on the cascades.
+pub fn scenario_gi(
+    scenario: &eyelight_scene::scenario::Scenario,
+    scene: &Scene,
+) -> Result<Option<GiSettings>> {
+    let start = scenario.camera_at(0, scene).position;
+    fit_to_scene(gi_settings_of(&scenario.stages.renderer), scene, start)
+}
+
 /// The renderer settings of a scenario's `stages.renderer` (`None` for
 /// `gi: Off`): cascades, cells per side, propagation iterations, occlusion,
 /// bleeding dampening and RSM size; the rest keep [`GiSettings`]' defaults.

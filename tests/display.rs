@@ -19,7 +19,7 @@
 
 use std::path::{Path, PathBuf};
 
-use eyelight::renderer::{gi_settings_of, GpuRenderer};
+use eyelight::renderer::{scenario_gi, GpuRenderer};
 use eyelight::world::{self, visual, Walkthrough};
 use eyelight_scene::scenario::StepNs;
 
@@ -58,11 +58,8 @@ fn walk(file: &Path, w: u32, h: u32, step_ns: Option<u64>, ticks: Option<u64>) -
     }
     scenario.resolution.width = w;
     scenario.resolution.height = h;
-    // The cells fitted to the scene from the camera at tick 0, as `eyelight run` and the world do.
-    let start = scenario.camera_at(0, &scene).position;
-    let gi =
-        eyelight::renderer::fit_to_scene(gi_settings_of(&scenario.stages.renderer), &scene, start)
-            .unwrap();
+    // The cells fitted as `eyelight run` fits them.
+    let gi = scenario_gi(&scenario, &scene).unwrap();
     let renderer = GpuRenderer::with_gi(&scene, w, h, gi).unwrap_or_else(|e| panic!("{e:#}"));
     let n = ticks.unwrap_or(scenario.ticks()).min(scenario.ticks());
     let mut walk = Walkthrough::new(scenario, scene, Box::new(renderer)).unwrap();

@@ -39,7 +39,7 @@ use clap::Args;
 use super::render::parse_size;
 use crate::plot::Canvas;
 use crate::preview::Preview;
-use crate::renderer::{fit_to_scene, gi_settings_of, GpuRenderer, Renderer};
+use crate::renderer::{scenario_gi, GpuRenderer, Renderer};
 use crate::world::digest::Fnv1a64;
 use crate::world::flat::FlatRenderer;
 use crate::world::snapshot::{self, Dec, Enc};
@@ -469,8 +469,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<ExitCode> {
     let started = Instant::now();
     let (renderer, adapter): (Box<dyn Renderer>, String) = match plan.renderer {
         RendererKind::Gpu => {
-            let start = scenario.camera_at(0, &scene).position;
-            let gi = fit_to_scene(gi_settings_of(&scenario.stages.renderer), &scene, start)?;
+            let gi = scenario_gi(&scenario, &scene)?;
             if let Some(g) = &gi {
                 g.config
                     .validate()

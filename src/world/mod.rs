@@ -143,15 +143,10 @@ impl Walkthrough {
         world.insert_resource(SimClock::new(scenario.clock()));
         // The cascades the renderer expects: the scenario's renderer settings,
         // fitted to the scene as the camera sees it at tick 0.
-        let start = scenario.camera_at(0, &scene).position;
         world.insert_resource(systems::SnappedCascades {
-            config: crate::renderer::fit_to_scene(
-                crate::renderer::gi_settings_of(&scenario.stages.renderer),
-                &scene,
-                start,
-            )?
-            .map(|g| g.config)
-            .unwrap_or_default(),
+            config: crate::renderer::scenario_gi(&scenario, &scene)?
+                .map(|g| g.config)
+                .unwrap_or_default(),
             cascades: Vec::new(),
         });
         world.insert_resource(Script {
