@@ -149,6 +149,16 @@ const GRAPH: &[Crate] = &[
         dev: &["eyelight-hdr", "proptest"],
     },
     Crate {
+        dir: "systems/observer",
+        deps: &[
+            "eyelight-color",
+            "eyelight-tonemap",
+            "eyelight-whitebalance",
+            "eyelight-adapt",
+        ],
+        dev: &[],
+    },
+    Crate {
         dir: "systems/scene",
         deps: &[
             "eyelight-color",
@@ -202,6 +212,7 @@ const GRAPH: &[Crate] = &[
             "eyelight-tonemap",
             "eyelight-whitebalance",
             "eyelight-adapt",
+            "eyelight-observer",
             "bevy_ecs",
             "bytemuck",
             "libm",
@@ -249,6 +260,7 @@ const GRAPH: &[Crate] = &[
             "eyelight-tonemap",
             "eyelight-whitebalance",
             "eyelight-adapt",
+            "eyelight-observer",
             "eyelight-scene",
             "eyelight-gpu-core",
             "eyelight-gpu-visual",
@@ -347,6 +359,9 @@ fn the_layers_stand_apart() {
         ("systems/gpu", "eyelight-gpu-visual"),
         ("systems/gpu-core", "eyelight-gpu"),
         ("systems/gpu-core", "eyelight-gpu-visual"),
+        // The observer's rules are the CPU's: no device.
+        ("systems/observer", "eyelight-gpu-core"),
+        ("systems/observer", "eyelight-gpu-visual"),
     ] {
         assert!(!entry(a).deps.contains(&b), "{a} depends on {b}");
     }

@@ -33,18 +33,18 @@ use clap::Args;
 use eyelight_adapt::simulate::HZ_RANGE;
 use eyelight_adapt::step_ns;
 use eyelight_adapt::{Adapter, ModelKind, PercentileFilter, Sample, Stimulus, MODELS};
+use eyelight_observer::{Observer, Tick};
 use eyelight_hdr::{
     luminance_stats, read_image, write_image, Calibration, HdrImage, ReadOptions, StatsOptions,
     WriteOptions,
 };
 use eyelight_tonemap::pipeline::scotopic_means;
 use eyelight_tonemap::{
-    build, Calibrate, ColorOptions, Frame, Gamut, OperatorOptions, Pipeline, PipelineOptions,
+    build, Calibrate, ColorOptions, Gamut, OperatorOptions, Pipeline, PipelineOptions,
     OPERATORS,
 };
 use eyelight_whitebalance::{
-    apply, estimate, EstimateOptions, Estimator, ImageView, Scratch, TemporalParams,
-    WhiteBalanceState, ESTIMATORS,
+    estimate, EstimateOptions, Estimator, ImageView, Scratch, TemporalParams, ESTIMATORS,
 };
 
 use super::adapt::{samples_plot, state_csv_row, STATE_CSV_HEADER};
@@ -271,12 +271,17 @@ pub fn run(args: &SequenceArgs) -> anyhow::Result<ExitCode> {
         )?),
         false => None,
     };
-    let wb_params = TemporalParams::default();
-    let d65 = eyelight_color::white::D65.to_xyz()?;
     let mut wb_scratch = Scratch::default();
     let dt = step as f64 * 1e-9;
-    let mut adapter: Option<Adapter> = None;
-    let mut wb: Option<WhiteBalanceState> = None;
+    // The eye's rules (first frame adapted, a cut snaps) are the world's:
+    // with `--gpu` the white balance is the visual system's own observer.
+    let mut observer = Observer::new(
+        Some(kind),
+        estimator
+            .as_ref()
+            .filter(|_| gpu.is_none())
+            .map(|_| TemporalParams::default()),
+    );
     let mut csv = format!("{STATE_CSV_HEADER},frame,file,wb_x,wb_y\n");
     let mut samples = Vec::with_capacity(total as usize);
     let mut stimulus_line = Vec::with_capacity(total as usize);
@@ -304,48 +309,36 @@ pub fn run(args: &SequenceArgs) -> anyhow::Result<ExitCode> {
                     )
                 }
             };
-            let cut = args.cut_at.contains(&index);
-            adapter = Some(match adapter {
-                None => Adapter::new(kind, &stim),
-                Some(a) if cut => a.cut(&stim),
-                Some(a) => a.step(&stim, dt),
-            });
-            let a = adapter.as_ref().expect("set above");
+            let tick = Tick {
+                dt,
+                cut: args.cut_at.contains(&index),
+            };
+            let a = *observer
+                .adapt(&stim, tick)
+                .expect("the observer has a model");
             let mut wb_xy = None;
             if let Some(g) = &mut gpu {
-                let (d, white) = g.frame(cut, dt, a)?;
+                let (d, white) = g.frame(tick, &a)?;
                 display = d;
                 wb_xy = white;
-            } else if let Some(est) = &estimator {
-                let view = ImageView::new(img.width as usize, img.height as usize, &scene)?;
-                let e = estimate(&view, est, &EstimateOptions::default(), &mut wb_scratch)?;
-                let state = match wb {
-                    None => WhiteBalanceState::adapted_to(e.xyz, &wb_params)
-                        .filter(|_| e.fallback.is_none())
-                        .unwrap_or_else(|| WhiteBalanceState::d65(&wb_params)),
-                    Some(s) if cut => s.reset(&e, &wb_params),
-                    Some(s) => s.update(&e, dt, &wb_params),
-                };
-                let c = state.correction(d65, &eyelight_color::ChromaticAdaptation::default());
-                apply(&c.matrix_f32, &mut scene);
-                wb_xy = Some(state.white());
-                wb = Some(state);
-            }
-            if gpu.is_none() {
-                let frame = Frame::new(img.width as usize, img.height as usize, &scene)
-                    .context("image size does not match its pixels")?;
+            } else {
+                if let Some(est) = &estimator {
+                    let view = ImageView::new(img.width as usize, img.height as usize, &scene)?;
+                    let e = estimate(&view, est, &EstimateOptions::default(), &mut wb_scratch)?;
+                    wb_xy = observer.balance(&e, tick).map(|w| w.white());
+                }
                 display.resize(scene.len(), [0.0; 3]);
                 // Premultiplied colour is mapped as its straight colour and
                 // premultiplied again: the frame is the result over black.
-                match &img.alpha {
-                    Some(alpha) => pipeline.run_premultiplied(
-                        &frame,
-                        alpha,
-                        Some(a.adaptation()),
+                observer
+                    .display(
+                        &mut pipeline,
+                        (img.width as usize, img.height as usize),
+                        &mut scene,
+                        img.alpha.as_deref(),
                         &mut display,
-                    ),
-                    None => pipeline.run(&frame, Some(a.adaptation()), &mut display),
-                };
+                    )
+                    .context("image size does not match its pixels")?;
             }
             let mut out =
                 HdrImage::from_pixels(img.width, img.height, std::mem::take(&mut display));
@@ -453,21 +446,19 @@ impl GpuSequence {
     }
 
     /// One frame of the visual system with the CPU model's adaptation:
-    /// the display pixels (linear) and the adapted white. A cut starts the
-    /// visual system's white balance over from the frame's estimate, as the
-    /// CPU's `reset` does, except when that estimate fell back (no usable
-    /// white): the CPU then keeps the adapted white, the visual system
-    /// starts from D65 (`VisualSystem::cut`).
+    /// the display pixels (linear) and the adapted white. The visual
+    /// system's white balance follows the same rules as the CPU's
+    /// (`eyelight_observer::Observer`: a cut resets it to the frame's
+    /// estimate, `VisualSystem::cut`).
     fn frame(
         &mut self,
-        cut: bool,
-        dt: f64,
+        tick: Tick,
         a: &Adapter,
     ) -> anyhow::Result<(Vec<[f32; 3]>, Option<eyelight_color::Xy>)> {
-        if cut {
+        if tick.cut {
             self.visual.cut();
         }
-        self.visual.measure(dt)?;
+        self.visual.measure(tick.dt)?;
         self.visual.adapt_with(a.adaptation(), Some(a.readout()))?;
         let white = self.visual.present(None)?.white;
         Ok((self.visual.read_display()?, white))

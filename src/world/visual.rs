@@ -41,10 +41,11 @@ use eyelight_scene::scenario::WhiteBalanceSettings;
 
 use eyelight_adapt::{Adapter, ModelKind, PercentileFilter, Stimulus};
 use eyelight_hdr::{luminance_stats, LuminanceStats, StatsOptions};
+use eyelight_observer::{Observer, Tick};
 use eyelight_tonemap::pipeline::scotopic_means;
-use eyelight_tonemap::{build, Calibrate, Frame, OperatorParams, Pipeline, PipelineOptions};
+use eyelight_tonemap::{build, Calibrate, OperatorParams, Pipeline, PipelineOptions};
 use eyelight_whitebalance::{
-    apply, check_downsample, estimate, Estimate, EstimateOptions, Estimator, ImageView, Scratch,
+    check_downsample, estimate, Estimate, EstimateOptions, Estimator, ImageView, Scratch,
     TemporalParams, WhiteBalanceState,
 };
 
@@ -257,17 +258,17 @@ pub fn measure_luminance(eye: &mut Eye, frame: &HdrFrame, m: &mut Measurement) -
     Ok(())
 }
 
-/// Adaptation, white balance and tone mapping of one observer.
+/// Adaptation, white balance and tone mapping of one observer: the
+/// per-tick rules are `eyelight_observer::Observer`'s, the ones
+/// `eyelight sequence` and the GPU visual system follow.
 pub struct Eye {
     kind: ModelKind,
-    adapter: Option<Adapter>,
     /// `None`: no white balance (the scenario's estimator is `None`).
     source: Option<Source>,
     /// The `integrated` order (see the module documentation).
     integrated: bool,
     scratch: Scratch,
-    wb_params: TemporalParams,
-    wb: Option<WhiteBalanceState>,
+    observer: Observer,
     pipeline: Pipeline,
     /// The scene frame after white balance (reused buffer).
     balanced: Vec<[f32; 3]>,
@@ -345,14 +346,16 @@ impl Eye {
                 wb.order.as_str()
             );
         }
+        let observer = Observer::new(
+            Some(kind),
+            source.as_ref().map(|_| TemporalParams::default()),
+        );
         Ok(Eye {
             kind,
-            adapter: None,
             source,
             integrated: wb.order.is_integrated(),
             scratch: Scratch::default(),
-            wb_params: TemporalParams::default(),
-            wb: None,
+            observer,
             pipeline: Pipeline::new(
                 op,
                 PipelineOptions {
@@ -370,25 +373,14 @@ impl Eye {
     /// first call, or `cut`, adapts completely.
     pub fn adapt(&mut self, m: &Measurement, dt_s: f64, cut: bool) {
         let Some(s) = &m.stimulus else { return };
-        self.adapter = Some(match self.adapter.take() {
-            None => Adapter::new(self.kind, s),
-            Some(a) if cut => a.cut(s),
-            Some(a) => a.step(s, dt_s),
-        });
+        self.observer.adapt(s, Tick { dt: dt_s, cut });
     }
 
     /// Advance the temporal white balance by `dt_s` seconds to the measured
     /// illuminant; the first call, or `cut`, adapts completely.
     pub fn balance(&mut self, m: &Measurement, dt_s: f64, cut: bool) {
         let Some(e) = &m.estimate else { return };
-        let p = &self.wb_params;
-        self.wb = Some(match self.wb.take() {
-            None => WhiteBalanceState::adapted_to(e.xyz, p)
-                .filter(|_| e.fallback.is_none())
-                .unwrap_or_else(|| WhiteBalanceState::d65(p)),
-            Some(s) if cut => s.reset(e, p),
-            Some(s) => s.update(e, dt_s, p),
-        });
+        self.observer.balance(e, Tick { dt: dt_s, cut });
     }
 
     /// The display frame of an HDR frame with the current state: white
@@ -400,15 +392,18 @@ impl Eye {
         height: u32,
         pixels: &[[f32; 3]],
     ) -> Result<Vec<[u8; 3]>> {
-        if !self.correct_into_balanced(pixels)? {
-            self.balanced.clear();
-            self.balanced.extend_from_slice(pixels);
-        }
-        let frame = Frame::new(width as usize, height as usize, &self.balanced)
-            .context("frame size does not match its pixels")?;
+        self.balanced.clear();
+        self.balanced.extend_from_slice(pixels);
         self.display.resize(pixels.len(), [0.0; 3]);
-        let adaptation = self.adapter.as_ref().map(|a| a.adaptation());
-        self.pipeline.run(&frame, adaptation, &mut self.display);
+        self.observer
+            .display(
+                &mut self.pipeline,
+                (width as usize, height as usize),
+                &mut self.balanced,
+                None,
+                &mut self.display,
+            )
+            .context("frame size does not match its pixels")?;
         use eyelight_color::transfer::{quantize_u8, srgb_encode_fast};
         Ok(self
             .display
@@ -422,15 +417,12 @@ impl Eye {
     /// default CAT) in [`Eye`]'s kept buffer; `false` (buffer untouched)
     /// before the white balance has a state.
     fn correct_into_balanced(&mut self, pixels: &[[f32; 3]]) -> Result<bool> {
-        let Some(wb) = &self.wb else {
+        if self.observer.white_state().is_none() {
             return Ok(false);
-        };
-        let d65 = eyelight_color::white::D65.to_xyz()?;
-        let c = wb.correction(d65, &eyelight_color::ChromaticAdaptation::default());
+        }
         self.balanced.clear();
         self.balanced.extend_from_slice(pixels);
-        apply(&c.matrix_f32, &mut self.balanced);
-        Ok(true)
+        Ok(self.observer.correct_to_d65(&mut self.balanced))
     }
 
     /// Whether the eye white-balances (the scenario names an estimator).
@@ -456,15 +448,15 @@ impl Eye {
     /// The readout for `stats.csv` (NaN before the first tick).
     pub fn readout(&self) -> EyeReadout {
         let (cone, rod, threshold) =
-            self.adapter
-                .as_ref()
+            self.observer
+                .adapter()
                 .map_or((f64::NAN, f64::NAN, f64::NAN), |a| {
                     let ad = a.adaptation();
                     (ad.cone, ad.rod, a.readout().threshold)
                 });
         let white = self
-            .wb
-            .as_ref()
+            .observer
+            .white_state()
             .map_or([f64::NAN; 2], |w| [w.white().x, w.white().y]);
         EyeReadout {
             cone,
@@ -480,17 +472,13 @@ impl Eye {
     /// and the illuminant estimator keep no state from frame to frame (only
     /// scratch buffers), so these are the whole temporal state of the eye.
     pub fn state_bits(&self) -> Vec<u64> {
-        let mut bits = self.adapter.as_ref().map_or(Vec::new(), |a| a.state_bits());
-        if let Some(w) = &self.wb {
-            bits.extend(w.state_bits());
-        }
-        bits
+        self.observer.state_bits()
     }
 
     /// Write the eye's temporal state (see [`Eye::state_bits`]) to a
     /// snapshot.
     pub fn save(&self, e: &mut Enc) {
-        match &self.adapter {
+        match self.observer.adapter() {
             Some(a) => {
                 let bits = a.state_bits();
                 e.u8(1).u64(bits.len() as u64);
@@ -502,7 +490,7 @@ impl Eye {
                 e.u8(0);
             }
         }
-        match &self.wb {
+        match self.observer.white_state() {
             Some(w) => {
                 e.u8(1);
                 for b in w.state_bits() {
@@ -517,7 +505,7 @@ impl Eye {
 
     /// Read back what [`Eye::save`] wrote, for this eye's model.
     pub fn restore(&mut self, d: &mut Dec) -> Result<()> {
-        self.adapter = if d.bool("adaptation flag")? {
+        let adapter = if d.bool("adaptation flag")? {
             let n = d.count(8, "adaptation state")?;
             let bits = (0..n)
                 .map(|_| d.u64("adaptation state"))
@@ -531,7 +519,7 @@ impl Eye {
         } else {
             None
         };
-        self.wb = if d.bool("white-balance flag")? {
+        let white = if d.bool("white-balance flag")? {
             let mut bits = [0u64; 8];
             for b in &mut bits {
                 *b = d.u64("white-balance state")?;
@@ -543,6 +531,7 @@ impl Eye {
         } else {
             None
         };
+        self.observer.set_state(adapter, white);
         Ok(())
     }
 }
@@ -555,7 +544,7 @@ impl Eye {
     /// The plot point of the current state at `t_ns` for measurement `m`
     /// (`None` before the first [`Eye::adapt`]).
     pub fn plot_sample(&self, t_ns: u64, m: &Measurement) -> Option<PlotSample> {
-        let a = self.adapter.as_ref()?;
+        let a = self.observer.adapter()?;
         Some(PlotSample(eyelight_adapt::Sample {
             t_ns,
             stimulus: m.stimulus.as_ref()?.photopic,

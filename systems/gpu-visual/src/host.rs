@@ -24,6 +24,12 @@
 //!    blurs or bilateral filters of the frame, `visual::local`) and display
 //!    encoding, and the draw into the target.
 //!
+//! Steps 1 and 3 advance one `eyelight_observer::Observer`, the per-tick
+//! rules of the CPU world and of `eyelight sequence`: the first frame starts
+//! adapted (the model's fixed point; the white of the first estimate, D65
+//! when it fell back), a [`VisualSystem::cut`] snaps, any other frame steps
+//! by `dt`.
+//!
 //! Adaptation runs on the CPU as per-frame scalars: the models are a few
 //! f64 updates of a handful of state variables per frame (microseconds),
 //! they are the specification (moving them to WGSL would give f32 copies
@@ -44,15 +50,14 @@ use crate::stats::{GpuLuminanceStats, LuminanceStatsPass};
 use crate::tonemap::{DisplayEncoding, GpuOperator, ToneMapPass};
 use crate::whitebalance::WhiteBalancePass;
 use crate::Slot;
-use eyelight_adapt::{Adapter, ModelKind, Readout, Stimulus};
+use eyelight_adapt::{ModelKind, Readout, Stimulus};
+use eyelight_observer::{Observer, Tick};
 use eyelight_color::{ChromaticAdaptation, Mat3f, Xy};
 use eyelight_tonemap::{
     static_adaptation, AdaptationLuminance, Calibrate, FrameContext, FrameStats, OperatorParams,
     PipelineOptions,
 };
-use eyelight_whitebalance::{
-    Correction, Estimate, Estimator, Target, TemporalParams, WhiteBalanceState,
-};
+use eyelight_whitebalance::{Correction, Estimate, Estimator, Target, TemporalParams};
 
 /// The shader that reads a host's HDR texture.
 pub const LOAD_SHADER: &str = include_str!("load.wgsl");
@@ -156,6 +161,8 @@ struct Measured {
     estimate: Option<Estimate>,
     white: Option<Xy>,
     balance: Mat3f,
+    /// The frame's tick for the adaptation model (a cut snaps it).
+    tick: Tick,
     adaptation: Option<(AdaptationLuminance, Option<Readout>)>,
 }
 
@@ -189,8 +196,11 @@ pub struct VisualSystem {
     load_pipeline: wgpu::ComputePipeline,
     source: Option<wgpu::BindGroup>,
     present: Option<Present>,
-    adapter: Option<Adapter>,
-    wb_state: Option<WhiteBalanceState>,
+    /// The temporal state and its rules (first frame adapted, a cut
+    /// snaps): the world's and `eyelight sequence`'s observer.
+    observer: Observer,
+    /// [`VisualSystem::cut`] was called: the next frame is a cut.
+    cut: bool,
     measured: Option<Measured>,
     state: Option<VisualState>,
 }
@@ -381,6 +391,10 @@ impl VisualSystem {
             });
             (load_layout, load_pipeline, present)
         })?;
+        let observer = Observer::new(
+            settings.adaptation,
+            settings.white_balance.as_ref().and_then(|w| w.temporal),
+        );
         Ok(VisualSystem {
             gpu,
             settings,
@@ -402,8 +416,8 @@ impl VisualSystem {
             load_pipeline,
             source: None,
             present,
-            adapter: None,
-            wb_state: None,
+            observer,
+            cut: false,
             measured: None,
             state: None,
         })
@@ -479,11 +493,17 @@ impl VisualSystem {
         Ok(())
     }
 
-    /// Starts over: the adaptation and white-balance state are set from the
-    /// next frame (a cut), as at the first frame.
+    /// A camera cut at the next frame: the adaptation and white-balance
+    /// state snap to it (`eyelight_observer`'s cut rule: the adaptation to
+    /// the frame's fixed point, the white to its estimate unless the
+    /// estimator fell back, which keeps the adapted white).
     pub fn cut(&mut self) {
-        self.adapter = None;
-        self.wb_state = None;
+        self.cut = true;
+    }
+
+    /// The temporal state (adaptation and white balance) of the last frame.
+    pub fn observer(&self) -> &Observer {
+        &self.observer
     }
 
     /// The state of the last frame (`None` before the first).
@@ -511,6 +531,10 @@ impl VisualSystem {
     /// state, matrix), balance and scale, statistics.
     pub fn measure(&mut self, dt: f64) -> Result<(), GpuError> {
         let n = self.width * self.height;
+        let tick = Tick {
+            dt,
+            cut: std::mem::take(&mut self.cut),
+        };
         let delta = self.settings.pipeline.delta;
         if let Some(group) = &self.source {
             let mut enc = self
@@ -549,13 +573,14 @@ impl VisualSystem {
                         (e.fallback.is_none()).then_some(e.xy),
                         eyelight_whitebalance::correction(&e, target_xyz, &wb.cat),
                     ),
-                    Some(tp) => {
-                        let s = match &self.wb_state {
-                            Some(s) => s.update(&e, dt, &tp),
-                            None => WhiteBalanceState::d65(&tp).reset(&e, &tp),
-                        };
-                        self.wb_state = Some(s);
-                        (Some(e), Some(s.white()), s.correction(target_xyz, &wb.cat))
+                    Some(_) => {
+                        self.observer.balance(&e, tick);
+                        let white = self.observer.white_state().map(|s| s.white());
+                        let c = self
+                            .observer
+                            .correction(target_xyz, &wb.cat)
+                            .unwrap_or_else(|| Correction::identity(None));
+                        (Some(e), white, c)
                     }
                 }
             }
@@ -591,6 +616,7 @@ impl VisualSystem {
             estimate,
             white,
             balance: correction.matrix_f32,
+            tick,
             adaptation: None,
         });
         Ok(())
@@ -606,18 +632,11 @@ impl VisualSystem {
         let mut fs = frame_stats(&m.stats);
         fs.scotopic_log_average = m.scotopic.map(|s| s.0);
         fs.scotopic_adapting = m.scotopic.map(|s| s.1);
-        m.adaptation = Some(match self.settings.adaptation {
+        let tick = Tick { dt, ..m.tick };
+        let stim = Stimulus::from_frame_stats(&fs);
+        m.adaptation = Some(match self.observer.adapt(&stim, tick) {
             None => (static_adaptation(&fs), None),
-            Some(kind) => {
-                let stim = Stimulus::from_frame_stats(&fs);
-                let a = match &self.adapter {
-                    Some(a) => a.step(&stim, dt),
-                    None => Adapter::new(kind, &stim),
-                };
-                let out = (a.adaptation(), Some(a.readout()));
-                self.adapter = Some(a);
-                out
-            }
+            Some(a) => (a.adaptation(), Some(a.readout())),
         });
         Ok(())
     }
