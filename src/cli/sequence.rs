@@ -33,15 +33,14 @@ use clap::Args;
 use eyelight_adapt::simulate::HZ_RANGE;
 use eyelight_adapt::step_ns;
 use eyelight_adapt::{Adapter, ModelKind, PercentileFilter, Sample, Stimulus, MODELS};
-use eyelight_observer::{Observer, Tick};
 use eyelight_hdr::{
     luminance_stats, read_image, write_image, Calibration, HdrImage, ReadOptions, StatsOptions,
     WriteOptions,
 };
+use eyelight_observer::{Observer, Tick};
 use eyelight_tonemap::pipeline::scotopic_means;
 use eyelight_tonemap::{
-    build, Calibrate, ColorOptions, Gamut, OperatorOptions, Pipeline, PipelineOptions,
-    OPERATORS,
+    build, Calibrate, ColorOptions, Gamut, OperatorOptions, Pipeline, PipelineOptions, OPERATORS,
 };
 use eyelight_whitebalance::{
     estimate, EstimateOptions, Estimator, ImageView, Scratch, TemporalParams, ESTIMATORS,

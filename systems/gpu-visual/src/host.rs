@@ -51,8 +51,8 @@ use crate::tonemap::{DisplayEncoding, GpuOperator, ToneMapPass};
 use crate::whitebalance::WhiteBalancePass;
 use crate::Slot;
 use eyelight_adapt::{ModelKind, Readout, Stimulus};
-use eyelight_observer::{Observer, Tick};
 use eyelight_color::{ChromaticAdaptation, Mat3f, Xy};
+use eyelight_observer::{Observer, Tick};
 use eyelight_tonemap::{
     static_adaptation, AdaptationLuminance, Calibrate, FrameContext, FrameStats, OperatorParams,
     PipelineOptions,

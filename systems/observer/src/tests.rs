@@ -11,7 +11,10 @@ fn close(a: f64, b: f64, rel: f64) -> bool {
 }
 
 fn eye() -> Observer {
-    Observer::new(Some(ModelKind::Exponential), Some(TemporalParams::default()))
+    Observer::new(
+        Some(ModelKind::Exponential),
+        Some(TemporalParams::default()),
+    )
 }
 
 /// An estimate of `xy` that did not fall back.
@@ -91,10 +94,16 @@ fn the_first_white_is_the_estimate_or_d65_when_the_estimator_fell_back() {
     let mut o = eye();
     let w = o.balance(&estimate(white::A), Tick::step(1.0)).unwrap();
     let xy = w.white();
-    assert!((xy.x - 0.44758).abs() < 1e-9 && (xy.y - 0.40745).abs() < 1e-9, "{xy:?}");
+    assert!(
+        (xy.x - 0.44758).abs() < 1e-9 && (xy.y - 0.40745).abs() < 1e-9,
+        "{xy:?}"
+    );
     let mut o = eye();
     let xy = o.balance(&fallback(), Tick::step(1.0)).unwrap().white();
-    assert!((xy.x - 0.3127).abs() < 1e-9 && (xy.y - 0.3290).abs() < 1e-9, "{xy:?}");
+    assert!(
+        (xy.x - 0.3127).abs() < 1e-9 && (xy.y - 0.3290).abs() < 1e-9,
+        "{xy:?}"
+    );
 }
 
 #[test]
@@ -102,8 +111,14 @@ fn a_cut_resets_the_white_and_a_fallback_holds_it() {
     let mut o = eye();
     o.balance(&estimate(white::A), Tick::step(0.0));
     // A cut to D65: the white snaps there (no slew limit at a cut).
-    let xy = o.balance(&estimate(white::D65), Tick::cut()).unwrap().white();
-    assert!((xy.x - 0.3127).abs() < 1e-9 && (xy.y - 0.3290).abs() < 1e-9, "{xy:?}");
+    let xy = o
+        .balance(&estimate(white::D65), Tick::cut())
+        .unwrap()
+        .white();
+    assert!(
+        (xy.x - 0.3127).abs() < 1e-9 && (xy.y - 0.3290).abs() < 1e-9,
+        "{xy:?}"
+    );
     // A cut or a step on a fallback estimate keeps the adapted white.
     let mut o = eye();
     o.balance(&estimate(white::A), Tick::step(0.0));
@@ -139,7 +154,10 @@ fn a_step_without_a_slew_limit_and_a_zero_half_life_lands_on_the_estimate() {
         .balance(&estimate(white::A), Tick::step(0.01))
         .unwrap()
         .white();
-    assert!((xy.x - 0.44758).abs() < 1e-9 && (xy.y - 0.40745).abs() < 1e-9, "{xy:?}");
+    assert!(
+        (xy.x - 0.44758).abs() < 1e-9 && (xy.y - 0.40745).abs() < 1e-9,
+        "{xy:?}"
+    );
     // dt = 0 changes nothing.
     let xy = o
         .balance(&estimate(white::D65), Tick::step(0.0))
