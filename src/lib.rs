@@ -5,12 +5,11 @@
 //! scene and its light propagation) and holds the command line.
 
 pub mod cli;
-pub mod lpv_auto;
 pub mod plot;
 pub mod preview;
-pub mod reference;
-pub mod renderer;
-pub mod world;
+
+pub use eyelight_world as world;
+pub use eyelight_world::{lpv_auto, reference, renderer};
 
 pub use eyelight_adapt as adapt;
 pub use eyelight_color as color;

@@ -3,8 +3,8 @@
 //! the table below with its `[dependencies]` and `[dev-dependencies]`, read from its own
 //! Cargo.toml; a crate added to the workspace, or a dependency added to or removed from a
 //! crate, fails here until the table (and the picture) say so. On top of the table, the rules
-//! the picture states: `color` is the leaf; only `hdr`, `scene` and the two programs (the
-//! command line, the fuzzer) reach an image codec; `tonemap`, `adapt` and `whitebalance` do not
+//! the picture states: `color` is the leaf; only `hdr`, `scene`, the world (its scene and its
+//! snapshots) and the two programs (the command line, the fuzzer) reach an image codec; `tonemap`, `adapt` and `whitebalance` do not
 //! depend on each other; the GPU visual system and the GI renderer each stand on the GPU core
 //! without the other; no library crate depends on the command line.
 //!
@@ -241,6 +241,28 @@ const GRAPH: &[Crate] = &[
         dev: &["criterion", "naga"],
     },
     Crate {
+        dir: "systems/world",
+        deps: &[
+            "eyelight-color",
+            "eyelight-image",
+            "eyelight-hdr",
+            "eyelight-tonemap",
+            "eyelight-whitebalance",
+            "eyelight-adapt",
+            "eyelight-observer",
+            "eyelight-scene",
+            "eyelight-gpu",
+            "eyelight-lpv",
+            "eyelight-reference",
+            "anyhow",
+            "bevy_ecs",
+            "bytemuck",
+            "fdeflate",
+            "glam",
+        ],
+        dev: &[],
+    },
+    Crate {
         dir: "fuzz",
         deps: &[
             "eyelight-hdr",
@@ -267,11 +289,11 @@ const GRAPH: &[Crate] = &[
             "eyelight-gpu",
             "eyelight-reference",
             "eyelight-lpv",
+            "eyelight-world",
             "anyhow",
             "bevy_ecs",
             "bytemuck",
             "clap",
-            "fdeflate",
             "glam",
             "image",
             "indicatif",
@@ -328,7 +350,9 @@ fn every_crate_depends_on_exactly_what_the_table_says() {
 
 #[test]
 fn only_the_file_readers_and_the_programs_reach_a_codec() {
-    let readers = ["systems/hdr", "systems/scene", "fuzz", "."];
+    // The world reads its scenario's scene (through `scene`) and writes its snapshots
+    // atomically (`hdr::write_atomic`).
+    let readers = ["systems/hdr", "systems/scene", "systems/world", "fuzz", "."];
     for c in GRAPH {
         let codecs: Vec<&&str> = c.deps.iter().filter(|d| CODECS.contains(d)).collect();
         if readers.contains(&c.dir) {

@@ -43,6 +43,7 @@ use crate::renderer::{scenario_gi, GpuRenderer, Renderer};
 use crate::world::digest::Fnv1a64;
 use crate::world::flat::FlatRenderer;
 use crate::world::snapshot::{self, Dec, Enc};
+use crate::world::visual::PlotSample;
 use crate::world::{self, visual, Walkthrough};
 use eyelight_hdr::{write_atomic, write_image, Calibration, HdrImage, WriteOptions};
 
@@ -685,7 +686,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<ExitCode> {
             .file_stem()
             .map_or(String::new(), |s| s.to_string_lossy().to_uppercase())
     );
-    visual::adaptation_plot(&title, &outputs.plot, step_ns).write_png(&adaptation)?;
+    adaptation_plot(&title, &outputs.plot, step_ns).write_png(&adaptation)?;
     let preview = out_dir.join("preview.png");
     let p = &outputs.preview;
     if let Some(bytes) = p.apng()? {
@@ -722,4 +723,16 @@ pub fn run(args: &RunArgs) -> anyhow::Result<ExitCode> {
         last.digests.world,
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// The plot of the stimulus and the adaptation state over time, as
+/// `eyelight adapt` draws it; `step_ns` holds each stimulus for one tick.
+fn adaptation_plot(title: &str, samples: &[PlotSample], step_ns: u64) -> crate::plot::Plot {
+    let mut stimulus = Vec::with_capacity(samples.len() * 2);
+    for s in samples {
+        stimulus.push((s.0.t_ns, s.0.stimulus));
+        stimulus.push((s.0.t_ns.saturating_add(step_ns), s.0.stimulus));
+    }
+    let plain: Vec<eyelight_adapt::Sample> = samples.iter().map(|s| s.0).collect();
+    crate::plot::samples_plot(title, &stimulus, &plain)
 }

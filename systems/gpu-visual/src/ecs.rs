@@ -3,7 +3,7 @@
 //!
 //! Behind a feature so that an engine that does not use bevy_ecs does not
 //! compile it: the passes and [`VisualSystem`] are plain structs. The
-//! systems follow the order of this project's world (`src/world`: render →
+//! systems follow the order of this project's world (`systems/world`: render →
 //! measure → advance adaptation → display): [`measure`] (white balance and
 //! statistics of the frame the host rendered), [`adapt`] (the adaptation
 //! model, advanced by [`VisualDt`]), [`present`] (tone mapping and the draw

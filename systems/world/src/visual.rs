@@ -40,7 +40,7 @@ use crate::renderer::{HdrFrame, IlluminantRequest};
 use eyelight_scene::scenario::WhiteBalanceSettings;
 
 use eyelight_adapt::{Adapter, ModelKind, PercentileFilter, Stimulus};
-use eyelight_hdr::{luminance_stats, LuminanceStats, StatsOptions};
+use eyelight_image::{luminance_stats, LuminanceStats, StatsOptions};
 use eyelight_observer::{Observer, Tick};
 use eyelight_tonemap::pipeline::scotopic_means;
 use eyelight_tonemap::{build, Calibrate, OperatorParams, Pipeline, PipelineOptions};
@@ -241,7 +241,7 @@ pub fn measure_luminance(eye: &mut Eye, frame: &HdrFrame, m: &mut Measurement) -
     let scotopic = scotopic_means(
         pixels,
         stats.delta,
-        eyelight_hdr::stats::scotopic_visibility_threshold(),
+        eyelight_image::stats::scotopic_visibility_threshold(),
     );
     m.stimulus = Some(Stimulus::from_luminance_stats(
         &stats,
@@ -538,7 +538,7 @@ impl Eye {
 
 /// One point of the adaptation plot (opaque: the adaptation model's readout).
 #[derive(Clone, Debug)]
-pub struct PlotSample(eyelight_adapt::Sample);
+pub struct PlotSample(pub eyelight_adapt::Sample);
 
 impl Eye {
     /// The plot point of the current state at `t_ns` for measurement `m`
@@ -596,16 +596,4 @@ impl PlotSample {
             },
         }))
     }
-}
-
-/// The plot of the stimulus and the adaptation state over time, as
-/// `eyelight adapt` draws it; `step_ns` holds each stimulus for one tick.
-pub fn adaptation_plot(title: &str, samples: &[PlotSample], step_ns: u64) -> crate::plot::Plot {
-    let mut stimulus = Vec::with_capacity(samples.len() * 2);
-    for s in samples {
-        stimulus.push((s.0.t_ns, s.0.stimulus));
-        stimulus.push((s.0.t_ns.saturating_add(step_ns), s.0.stimulus));
-    }
-    let plain: Vec<eyelight_adapt::Sample> = samples.iter().map(|s| s.0).collect();
-    crate::plot::samples_plot(title, &stimulus, &plain)
 }
