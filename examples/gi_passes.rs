@@ -6,8 +6,11 @@
 //! ```
 //!
 //! (default: assets/scenes/cornell.gltf at 1280x720 and 1920x1080). Each GPU stage is encoded
-//! alone, submitted and waited for, so a time includes one submit and one wait; the median of
-//! 7 frames after 2 warm-up frames is printed as a markdown table. The CPU columns run the
+//! alone, submitted and waited for, so a wall time includes one submit and one wait; beside it,
+//! where the adapter has timestamp queries, the stage's GPU time (`eyelight_gpu::timing`: the
+//! timestamps around the stage's commands, without the submit and the wait). The median of
+//! 7 frames after 2 warm-up frames is printed as a markdown table, with the machine's load
+//! average. The CPU columns run the
 //! specification (`eyelight_lpv`) on the GPU's own RSM texels: VPL injection and the
 //! propagation of the default 3 × 32³ cascades, 8 iterations, with the geometry volume.
 
@@ -16,6 +19,7 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use eyelight::renderer::{emissive_flux_bound, gpu_camera, gpu_light, scene_data, ObjectIndex};
 use eyelight_gpu::inject::Batch;
+use eyelight_gpu::Stage;
 use eyelight_gpu::{
     DirectRenderer, GiSettings, GpuContext, LpvInjectPass, LpvLookupPass, LpvPropagationPass,
     RsmPass, SceneBuffers,
@@ -75,6 +79,16 @@ fn main() -> Result<()> {
     ];
     let mut rows: Vec<Vec<String>> = stages.iter().map(|s| vec![s.to_string()]).collect();
     let mut totals = Vec::new();
+    let mut cpu_propagation = 0.0;
+    // The stage each timed closure closes (the readback is wall clock only).
+    let marks = [
+        Stage::Direct,
+        Stage::Rsm,
+        Stage::Rsm,
+        Stage::Injection,
+        Stage::Propagation,
+        Stage::Lookup,
+    ];
     for &(w, h) in &sizes {
         let mut direct = DirectRenderer::new(&ctx, w, h)?;
         let dbind = direct.bind(&ctx, &buffers);
@@ -87,15 +101,28 @@ fn main() -> Result<()> {
         let compose = lookup.bind(&ctx, &direct)?;
         let emissive = emissive_flux_bound(&data);
         let mut times: Vec<Vec<f64>> = vec![Vec::new(); stages.len()];
+        let mut gpu_times: Vec<Vec<f64>> = vec![Vec::new(); stages.len() - 1];
+        let timer = direct.timer().cloned();
         for frame in 0..9 {
             let mut t = Vec::with_capacity(stages.len());
+            let mut g = Vec::with_capacity(stages.len());
+            let mut stage = 0usize;
             let mut run = |f: &mut dyn FnMut(
                 &mut eyelight_gpu::wgpu::CommandEncoder,
             ) -> Result<()>|
              -> Result<()> {
                 let t0 = Instant::now();
                 let mut enc = ctx.device.create_command_encoder(&Default::default());
+                // The first stage (direct) starts the frame's timestamps itself; each later
+                // one opens with a gap mark, so the idle device between submits counts nowhere.
+                if let (Some(tm), true) = (&timer, stage > 0) {
+                    tm.mark(&mut enc, Stage::Gap);
+                }
                 f(&mut enc)?;
+                if let (Some(tm), true) = (&timer, stage > 0) {
+                    tm.mark(&mut enc, marks[stage]);
+                }
+                stage += 1;
                 ctx.queue.submit([enc.finish()]);
                 ctx.wait()?;
                 t.push(t0.elapsed().as_secs_f64() * 1e3);
@@ -159,9 +186,25 @@ fn main() -> Result<()> {
             direct.submit_with_readback(&ctx, enc);
             direct.read_frame(&ctx)?;
             t.push(t0.elapsed().as_secs_f64() * 1e3);
+            let p = direct.pass_times(&ctx)?;
+            if p.measured {
+                // The RSM row and the camera-surfel row share one stage in the timer.
+                let ms = |ns: u64| ns as f64 * 1e-6;
+                g.extend([
+                    ms(p.direct_ns),
+                    f64::NAN,
+                    ms(p.rsm_ns),
+                    ms(p.injection_ns),
+                    ms(p.propagation_ns),
+                    ms(p.lookup_ns),
+                ]);
+            }
             if frame >= 2 {
                 for (s, v) in t.into_iter().enumerate() {
                     times[s].push(v);
+                }
+                for (s, v) in g.into_iter().enumerate() {
+                    gpu_times[s].push(v);
                 }
             }
         }
@@ -172,6 +215,25 @@ fn main() -> Result<()> {
             rows[s].push(format!("{m:.1}"));
         }
         totals.push(format!("{total:.1}"));
+        let mut gpu_total = 0.0;
+        for (s, row) in rows.iter_mut().enumerate() {
+            let cell = match gpu_times.get(s) {
+                Some(v) if !v.is_empty() && !v[0].is_nan() => {
+                    let m = median(v.clone());
+                    gpu_total += m;
+                    format!("{m:.1}")
+                }
+                // RSMs and camera surfels: one timed stage, in the surfels' row.
+                Some(v) if !v.is_empty() => "(below)".into(),
+                _ => "–".into(),
+            };
+            row.push(cell);
+        }
+        totals.push(if timer.is_some() {
+            format!("{gpu_total:.1}")
+        } else {
+            "–".into()
+        });
         if (w, h) == sizes[0] {
             // CPU specification of the same stages on the GPU's RSM texels.
             let count = rsm.texel_count() as u64;
@@ -202,6 +264,7 @@ fn main() -> Result<()> {
                 propagate(&vols, Some(&gv), &settings.propagation)?;
                 tp.push(t1.elapsed().as_secs_f64() * 1e3);
             }
+            cpu_propagation = median(tp.clone());
             println!(
                 "CPU specification ({} RSM texels): injection (VPLs + geometry) {:.1} ms, \
                  propagation {:.1} ms",
@@ -211,9 +274,25 @@ fn main() -> Result<()> {
             );
         }
     }
-    let header: Vec<String> = sizes.iter().map(|(w, h)| format!("{w}×{h} (ms)")).collect();
+    let header: Vec<String> = sizes
+        .iter()
+        .map(|(w, h)| format!("{w}×{h} wall (ms) | {w}×{h} GPU (ms)"))
+        .collect();
+    let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
+    println!(
+        "load average (1, 5, 15 min): {}",
+        load.split_whitespace().take(3).collect::<Vec<_>>().join(" ")
+    );
+    if let Some(gpu) = rows[4].get(2).and_then(|c| c.parse::<f64>().ok()) {
+        println!(
+            "propagation, GPU time / CPU specification ({}×{}): {:.2}",
+            sizes[0].0,
+            sizes[0].1,
+            gpu / cpu_propagation
+        );
+    }
     println!("\n| pass | {} |", header.join(" | "));
-    println!("|---|{}", "---:|".repeat(sizes.len()));
+    println!("|---|{}", "---:|---:|".repeat(sizes.len()));
     for r in rows {
         println!("| {} |", r.join(" | "));
     }

@@ -268,5 +268,19 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         took.as_secs_f64() * 1e3,
         renderer.adapter()
     );
+    let gpu = &frame.report.gpu;
+    if gpu.measured {
+        let stages: Vec<String> = gpu
+            .stages_ms()
+            .iter()
+            .map(|(name, ms)| format!("{name} {ms:.1}"))
+            .collect();
+        println!(
+            "GPU time per pass (timestamp queries, ms; the first frame includes shader \
+             compilation): {}; total {:.1}",
+            stages.join(", "),
+            gpu.total_ns() as f64 * 1e-6
+        );
+    }
     Ok(ExitCode::SUCCESS)
 }

@@ -76,8 +76,10 @@ pub const STATS_HEADER: &str = "tick,time_s,cut,log_average_cd_m2,scotopic_log_a
 
 /// The columns of `timings.csv`: tick and the render, measure and display
 /// wall times of this process (ms; a resumed run keeps the rows of the run
-/// it resumes).
-pub const TIMINGS_HEADER: &str = "tick,render_ms,measure_ms,display_ms";
+/// it resumes), then the GPU renderer's time per stage from timestamp
+/// queries (ms, `eyelight_gpu::PassTimes`; empty without timestamps or for
+/// the flat renderer; 0 for a stage the frame skipped).
+pub const TIMINGS_HEADER: &str = "tick,render_ms,measure_ms,display_ms,gpu_direct_ms,gpu_rsm_ms,gpu_injection_ms,gpu_propagation_ms,gpu_lookup_ms";
 
 /// Frames on the contact sheet at most.
 const SHEET_FRAMES: u64 = 12;
@@ -621,9 +623,21 @@ pub fn run(args: &RunArgs) -> anyhow::Result<ExitCode> {
                 eprintln!("warning: tick {}: {w}", r.tick);
             }
         }
+        let gpu = walk
+            .rendered()
+            .map(|f| f.report.gpu)
+            .filter(|g| g.measured)
+            .map_or_else(
+                || ",,,,".to_owned(),
+                |g| {
+                    let ms: Vec<String> =
+                        g.stages_ms().iter().map(|(_, v)| format!("{v:.3}")).collect();
+                    ms.join(",")
+                },
+            );
         let _ = writeln!(
             outputs.timings,
-            "{},{:.3},{:.3},{:.3}",
+            "{},{:.3},{:.3},{:.3},{gpu}",
             r.tick,
             tm.render_s * 1e3,
             tm.measure_s * 1e3,

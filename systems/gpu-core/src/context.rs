@@ -114,6 +114,12 @@ impl GpuContext {
         let mut required_features = wgpu::Features::empty();
         if timestamps {
             required_features |= wgpu::Features::TIMESTAMP_QUERY;
+            // Timestamps between passes (`CommandEncoder::write_timestamp`), for per-pass
+            // GPU times without touching each pass's descriptor (lavapipe has it).
+            let inside = wgpu::Features::TIMESTAMP_QUERY_INSIDE_ENCODERS;
+            if adapter.features().contains(inside) {
+                required_features |= inside;
+            }
         }
         let (device, queue) = adapter
             .request_device(&wgpu::DeviceDescriptor {

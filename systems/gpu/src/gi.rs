@@ -27,6 +27,7 @@ use crate::inject::samples::SurfaceSamplePass;
 use crate::inject::{Batch, InjectBinding, InjectCounts, LpvInjectPass};
 use crate::lpv::{LpvLookupPass, LpvPropagationPass};
 use crate::rsm::{RsmBinding, RsmPass, RsmSettings};
+use crate::timing::{PassTimer, Stage};
 use eyelight_lpv::{Cascade, LookupOptions, LpvConfig, PropagationOptions};
 
 /// How the indirect light is computed.
@@ -96,6 +97,8 @@ pub struct GiPasses {
     /// The scene's surface samples ([`Self::set_surface_samples`]), which then replace the
     /// RSMs and the camera surfels as the geometry views and the camera surfels as emitters.
     samples: Option<SurfaceSamplePass>,
+    /// The direct renderer's stage timer (per-stage GPU times into the frame report).
+    timer: Option<PassTimer>,
 }
 
 impl GiPasses {
@@ -148,6 +151,7 @@ impl GiPasses {
             without_rsm: 0,
             reused_vpls: (0, 0),
             samples: None,
+            timer: direct.timer().cloned(),
         })
     }
 
@@ -274,6 +278,7 @@ impl GiPasses {
                     geometry: true,
                 });
             }
+            self.mark(&mut enc, Stage::Rsm);
             self.inject.encode(
                 ctx,
                 &mut enc,
@@ -283,10 +288,12 @@ impl GiPasses {
                 bound.max(1e-6),
             )?;
             self.inject.encode_counts_copy(&mut enc);
+            self.mark(&mut enc, Stage::Injection);
             self.lpv.set_geometry(batches.iter().any(|b| b.geometry));
             let active = if self.settings.skip_empty {
                 ctx.queue.submit([enc.finish()]);
                 enc = ctx.device.create_command_encoder(&Default::default());
+                self.mark(&mut enc, Stage::Gap);
                 let c = self.inject.read_counts(ctx)?;
                 let a: Vec<bool> = c.vpls.iter().map(|&v| v > 0).collect();
                 report.lpv_empty_cascades = a.iter().filter(|&&x| !x).count() as u32;
@@ -298,6 +305,7 @@ impl GiPasses {
             };
             self.lpv
                 .encode_active(ctx, &mut enc, &self.settings.propagation, active.as_deref())?;
+            self.mark(&mut enc, Stage::Propagation);
             self.lookup.encode_volumes(
                 ctx,
                 &mut enc,
@@ -310,10 +318,19 @@ impl GiPasses {
             self.key = key;
         }
         self.lookup.encode_compose(&mut enc, &self.compose);
+        self.mark(&mut enc, Stage::Lookup);
         Ok(enc)
     }
 
-    /// After the frame's submit: the injection's counts into `report` (VPLs, overflows), when
+    fn mark(&self, enc: &mut wgpu::CommandEncoder, stage: Stage) {
+        if let Some(t) = &self.timer {
+            t.mark(enc, stage);
+        }
+    }
+
+    /// After the frame's submit: the stages' GPU times into `report.gpu` (with timestamp
+    /// queries; the frame must have been submitted with
+    /// [`DirectRenderer::submit_with_readback`]), and the injection's counts into `report` (VPLs, overflows), when
     /// this frame injected; on a frame that skipped injection, the VPL counts of the volumes
     /// it looks up again (so a report never shows 0 VPLs for volumes that hold some).
     pub fn finish(
@@ -321,6 +338,9 @@ impl GiPasses {
         ctx: &GpuContext,
         report: &mut FrameReport,
     ) -> Result<Option<InjectCounts>, GpuError> {
+        if let Some(t) = &self.timer {
+            report.gpu = t.read(ctx)?;
+        }
         if !self.injected_now {
             (report.vpls, report.vpl_outside) = self.reused_vpls;
             return Ok(None);

@@ -21,6 +21,7 @@
 //! - [`illuminant`]: illuminant evidence for white balance in the 3D context (emitter mask,
 //!   render-based surface irradiance, eye-centred irradiance from the LPV and from a cube map
 //!   at the eye), computed on the GPU only when asked for.
+//! - [`timing`]: per-stage GPU times of a frame from timestamp queries.
 
 pub mod direct;
 pub mod frame;
@@ -30,6 +31,7 @@ pub mod inject;
 pub(crate) mod light_views;
 pub mod lpv;
 pub mod rsm;
+pub mod timing;
 
 pub use direct::{DirectRenderer, FrameReport, SceneBinding, SceneBuffers, ShadowSettings};
 /// The device and buffers of the core crate, by the path the passes name them.
@@ -41,6 +43,7 @@ pub use illuminant::IlluminantPass;
 pub use inject::{Batch, InjectCounts, LpvInjectPass};
 pub use lpv::{LpvLookupPass, LpvPropagationPass};
 pub use rsm::{RsmPass, RsmReport, RsmSettings};
+pub use timing::{PassTimer, PassTimes, Stage};
 /// The wgpu this crate is built on (for callers that encode its passes).
 pub use wgpu;
 
@@ -56,6 +59,7 @@ pub const SHADERS: &[(&str, &str)] = &[
     ("inject/inject.wgsl", inject::INJECT_SHADER),
     ("inject/samples.wgsl", inject::samples::SAMPLES_SHADER),
     ("lpv/lookup.wgsl", lpv::LOOKUP_SHADER),
+    ("lpv/pack.wgsl", lpv::lookup::PACK_SHADER),
     ("lpv/propagate.wgsl", lpv::PROPAGATE_SHADER),
     ("rsm/camera.wgsl", rsm::CAMERA_SHADER),
     ("rsm/pack.wgsl", rsm::PACK_SHADER),

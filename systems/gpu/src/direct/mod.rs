@@ -17,6 +17,7 @@
 use crate::context::new_buffer;
 use crate::context::{GpuContext, GpuError};
 use crate::frame::{Camera, Light, LightKind, SceneData, NO_OBJECT, NO_SHADOW};
+use crate::timing::{PassTimer, PassTimes, Stage};
 use crate::light_views::{
     orthographic, perspective_from, reach, spot_half_angle, up_for, CUBE_FACES,
 };
@@ -335,6 +336,10 @@ pub struct FrameReport {
     /// Passes recorded for illuminant evidence (`crate::illuminant`): 0 when the frame asked
     /// for none.
     pub illuminant_passes: u32,
+    /// GPU time per stage from timestamp queries (filled by [`crate::GiPasses::finish`];
+    /// unmeasured without timestamps or without indirect light: see
+    /// [`DirectRenderer::pass_times`]).
+    pub gpu: PassTimes,
 }
 
 #[repr(C)]
@@ -382,6 +387,9 @@ pub struct DirectRenderer {
     gbuffer_layout: wgpu::BindGroupLayout,
     shade_pipeline: wgpu::ComputePipeline,
     shade_layout: wgpu::BindGroupLayout,
+    /// Per-stage GPU timestamps, when the device has them (shared with the frame's
+    /// [`crate::GiPasses`]).
+    timer: Option<PassTimer>,
 }
 
 impl DirectRenderer {
@@ -415,6 +423,22 @@ impl DirectRenderer {
     /// where no surface is.
     pub fn irradiance(&self) -> &wgpu::Buffer {
         &self.irradiance
+    }
+
+    /// The frame's stage timer (`None` without timestamp queries), for passes encoded after
+    /// this renderer's.
+    pub fn timer(&self) -> Option<&PassTimer> {
+        self.timer.as_ref()
+    }
+
+    /// The GPU times of the last frame submitted with [`Self::submit_with_readback`] or
+    /// [`Self::render`] (waits for the GPU; unmeasured without timestamp queries or once
+    /// read).
+    pub fn pass_times(&self, ctx: &GpuContext) -> Result<PassTimes, GpuError> {
+        match &self.timer {
+            Some(t) => t.read(ctx),
+            None => Ok(PassTimes::default()),
+        }
     }
 
     /// Pipelines, G-buffer and output for `width × height` frames, with the
@@ -613,6 +637,7 @@ impl DirectRenderer {
                 gbuffer_layout,
                 shade_pipeline,
                 shade_layout,
+                timer: PassTimer::new(ctx),
             }
         })
     }
@@ -827,6 +852,9 @@ impl DirectRenderer {
             )));
         }
         let report = self.plan_shadows(scene, lights);
+        if let Some(t) = &self.timer {
+            t.begin(enc);
+        }
         let aspect = self.width as f32 / self.height as f32;
         let vp = camera.view_projection(aspect);
         let (f, s, u) = camera.basis();
@@ -898,6 +926,9 @@ impl DirectRenderer {
             pass.set_bind_group(0, &binding.shade, &[]);
             pass.dispatch_workgroups(self.width.div_ceil(8), self.height.div_ceil(8), 1);
         }
+        if let Some(t) = &self.timer {
+            t.mark(enc, Stage::Direct);
+        }
         Ok(report)
     }
 
@@ -906,6 +937,9 @@ impl DirectRenderer {
     pub fn submit_with_readback(&self, ctx: &GpuContext, mut enc: wgpu::CommandEncoder) {
         let size = self.width as u64 * self.height as u64 * 12;
         enc.copy_buffer_to_buffer(&self.hdr, 0, &self.readback, 0, size);
+        if let Some(t) = &self.timer {
+            t.resolve(&mut enc);
+        }
         ctx.queue.submit([enc.finish()]);
     }
 
@@ -933,6 +967,9 @@ impl DirectRenderer {
             ctx.checked(|| self.encode(ctx, &mut enc, scene, binding, camera, lights))??;
         let size = self.width as u64 * self.height as u64 * 12;
         enc.copy_buffer_to_buffer(&self.hdr, 0, &self.readback, 0, size);
+        if let Some(t) = &self.timer {
+            t.resolve(&mut enc);
+        }
         ctx.queue.submit([enc.finish()]);
         let bytes = ctx.read_mapped(&self.readback, size)?;
         Ok((bytemuck::pod_collect_to_vec(&bytes), report))

@@ -35,8 +35,9 @@ const COSINE_LOBE_C1: f32 = 1.0233267;
 const PI: f32 = 3.14159265358979;
 
 @group(0) @binding(0) var<uniform> grid: Grid;
-// Every cascade's accumulated light volume, cascade k at k · 12 N³ (the CPU layout each).
-@group(0) @binding(1) var<storage, read> volumes: array<f32>;
+// Every cascade's accumulated light volume, packed (`pack.wgsl`): the SH of colour c of cell
+// `cell` of cascade k at 3 · (k · N³ + cell) + c.
+@group(0) @binding(1) var<storage, read> volumes: array<vec4<f32>>;
 // lookup_points: (p, 0), (n, 0) per point; out: 3 f32 per point.
 @group(0) @binding(2) var<storage, read> points: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read_write> out: array<f32>;
@@ -65,15 +66,15 @@ fn grid_coords(k: u32, p: vec3<f32>) -> vec3<f32> {
     return p / c.w - c.xyz;
 }
 
+// One SH per colour (named, not an array: a run-time index would put it in memory).
 struct Sh3 {
-    c: array<vec4<f32>, 3>,
+    r: vec4<f32>,
+    g: vec4<f32>,
+    b: vec4<f32>,
 }
 
 fn sample(k: u32, p: vec3<f32>) -> Sh3 {
-    var o: Sh3;
-    for (var c = 0u; c < 3u; c++) {
-        o.c[c] = vec4<f32>(0.0);
-    }
+    var o = Sh3(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
     let n = grid.info.x;
     let u0 = grid_coords(k, p) - 0.5;
     if (!finite3(u0)) {
@@ -85,7 +86,7 @@ fn sample(k: u32, p: vec3<f32>) -> Sh3 {
     let i0 = min(vec3<u32>(f0), vec3<u32>(max(n, 2u) - 2u));
     let fr = u - vec3<f32>(i0);
     let n3 = n * n * n;
-    let base = k * 12u * n3;
+    let base = k * n3;
     for (var corner = 0u; corner < 8u; corner++) {
         let d = vec3<u32>(corner & 1u, (corner >> 1u) & 1u, (corner >> 2u) & 1u);
         var w = 1.0;
@@ -94,11 +95,10 @@ fn sample(k: u32, p: vec3<f32>) -> Sh3 {
         w *= select(1.0 - fr.z, fr.z, d.z == 1u);
         let cell3 = min(i0 + d, vec3<u32>(n - 1u));
         let cell = (cell3.z * n + cell3.y) * n + cell3.x;
-        for (var c = 0u; c < 3u; c++) {
-            let b = base + 4u * c * n3 + cell;
-            let a = vec4<f32>(volumes[b], volumes[b + n3], volumes[b + 2u * n3], volumes[b + 3u * n3]);
-            o.c[c] = o.c[c] + a * w;
-        }
+        let b = 3u * (base + cell);
+        o.r = o.r + volumes[b] * w;
+        o.g = o.g + volumes[b + 1u] * w;
+        o.b = o.b + volumes[b + 2u] * w;
     }
     return o;
 }
@@ -112,9 +112,9 @@ fn incoming(k: u32, p: vec3<f32>, n: vec3<f32>) -> f32 {
     let y = vec4<f32>(SH_C0, -SH_C1 * m.y, SH_C1 * m.z, -SH_C1 * m.x);
     let a = sample(k, p);
     var s = 0.0;
-    for (var c = 0u; c < 3u; c++) {
-        s += max(sh_dot(a.c[c], y), 0.0);
-    }
+    s += max(sh_dot(a.r, y), 0.0);
+    s += max(sh_dot(a.g, y), 0.0);
+    s += max(sh_dot(a.b, y), 0.0);
     return s;
 }
 
@@ -159,10 +159,12 @@ fn irradiance(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
                 damp = front / back;
             }
         }
-        for (var c = 0u; c < 3u; c++) {
-            let ek = max(sh_dot(a.c[c], lobe), 0.0) * inv_area * damp;
-            e[c] += w * ek;
-        }
+        let ek = vec3<f32>(
+            max(sh_dot(a.r, lobe), 0.0),
+            max(sh_dot(a.g, lobe), 0.0),
+            max(sh_dot(a.b, lobe), 0.0),
+        ) * inv_area * damp;
+        e += w * ek;
     }
     return e;
 }

@@ -26,9 +26,13 @@
 //! volumes back out per pixel.
 //!
 //! Per call of [`LpvPropagationPass::encode`]: two 16-byte uniform writes per cascade, two
-//! buffer copies per cascade and `iterations` dispatches per cascade of `⌈N/8⌉² · N`
-//! workgroups of 8 × 8 (at least the 8-lane SIMD width of lavapipe in x). Nothing is allocated
-//! after [`LpvPropagationPass::new`].
+//! buffer copies per cascade, with occlusion one dispatch per cascade that computes the 30
+//! face transmittances of every cell once (`30·N³` f32, as the CPU specification does; the
+//! same expressions, so the same bits as evaluating them in every step), and `iterations`
+//! dispatches per cascade of `⌈N/8⌉² · N` workgroups of 8 × 8 (at least the 8-lane SIMD width
+//! of lavapipe in x). A step reads 72 source floats and, occluded, 30 transmittances per cell
+//! (96 geometry-volume floats before), and keeps its 12 sums in three `vec4` registers.
+//! Nothing is allocated after [`LpvPropagationPass::new`].
 
 pub mod lookup;
 
@@ -130,6 +134,8 @@ struct Cascade {
 pub struct LpvPropagationPass {
     cascades: Vec<Cascade>,
     pipeline: wgpu::ComputePipeline,
+    /// The once-per-propagation face transmittances (`transmittances` entry point).
+    transmit_pipeline: wgpu::ComputePipeline,
 }
 
 impl LpvPropagationPass {
@@ -183,6 +189,7 @@ impl LpvPropagationPass {
                     entry(3, storage(false)),
                     entry(4, storage(false)),
                     entry(5, storage(true)),
+                    entry(6, storage(false)),
                 ],
             });
             let pipeline_layout = d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -190,14 +197,18 @@ impl LpvPropagationPass {
                 bind_group_layouts: &[Some(&layout)],
                 immediate_size: 0,
             });
-            let pipeline = d.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                label: Some("lpv propagate"),
-                layout: Some(&pipeline_layout),
-                module: &module,
-                entry_point: Some("propagate"),
-                compilation_options: Default::default(),
-                cache: None,
-            });
+            let make = |entry: &str| {
+                d.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                    label: Some("lpv propagate"),
+                    layout: Some(&pipeline_layout),
+                    module: &module,
+                    entry_point: Some(entry),
+                    compilation_options: Default::default(),
+                    cache: None,
+                })
+            };
+            let pipeline = make("propagate");
+            let transmit_pipeline = make("transmittances");
             use wgpu::BufferUsages as U;
             let buf = |label, size, usage| new_buffer(d, label, size, usage);
             let table = transfers();
@@ -219,10 +230,15 @@ impl LpvPropagationPass {
                     let pong = buf("lpv pong", bytes, rw);
                     let acc = buf("lpv accumulator", bytes, rw);
                     let gv = buf("lpv geometry volume", gv_bytes, rw);
+                    let trans = buf(
+                        "lpv face transmittances",
+                        30 * (n as u64).pow(3) * 4,
+                        U::STORAGE,
+                    );
                     let params = || buf("lpv params", 16, U::UNIFORM | U::COPY_DST);
                     let (params_first, params_rest) = (params(), params());
                     let group = |p: &wgpu::Buffer, s: &wgpu::Buffer, t: &wgpu::Buffer| {
-                        let res = [p, &transfer, s, t, &acc, &gv];
+                        let res = [p, &transfer, s, t, &acc, &gv, &trans];
                         let entries: Vec<wgpu::BindGroupEntry> = res
                             .iter()
                             .enumerate()
@@ -255,7 +271,11 @@ impl LpvPropagationPass {
                 .collect::<Vec<_>>();
             // A fresh geometry buffer is zero (wgpu clears new buffers): no blocking until
             // `upload` gives one.
-            LpvPropagationPass { cascades, pipeline }
+            LpvPropagationPass {
+                cascades,
+                pipeline,
+                transmit_pipeline,
+            }
         })
     }
 
@@ -362,6 +382,18 @@ impl LpvPropagationPass {
             label: Some("lpv propagate"),
             timestamp_writes: None,
         });
+        // The face transmittances, once per propagation, for the cascades whose later steps
+        // are occluded (they read them from the second step on).
+        if options.occlusion && options.iterations > 1 {
+            pass.set_pipeline(&self.transmit_pipeline);
+            for (k, c) in self.cascades.iter().enumerate() {
+                if on(k) && c.has_geometry {
+                    pass.set_bind_group(0, &c.from_pong, &[]);
+                    let g = c.n.div_ceil(GROUP);
+                    pass.dispatch_workgroups(g, g, c.n);
+                }
+            }
+        }
         pass.set_pipeline(&self.pipeline);
         // Each dispatch is its own synchronisation scope: step i + 1 sees step i's writes.
         for it in 0..options.iterations {
