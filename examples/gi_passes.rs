@@ -281,7 +281,10 @@ fn main() -> Result<()> {
     let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
     println!(
         "load average (1, 5, 15 min): {}",
-        load.split_whitespace().take(3).collect::<Vec<_>>().join(" ")
+        load.split_whitespace()
+            .take(3)
+            .collect::<Vec<_>>()
+            .join(" ")
     );
     if let Some(gpu) = rows[4].get(2).and_then(|c| c.parse::<f64>().ok()) {
         println!(

@@ -630,8 +630,11 @@ pub fn run(args: &RunArgs) -> anyhow::Result<ExitCode> {
             .map_or_else(
                 || ",,,,".to_owned(),
                 |g| {
-                    let ms: Vec<String> =
-                        g.stages_ms().iter().map(|(_, v)| format!("{v:.3}")).collect();
+                    let ms: Vec<String> = g
+                        .stages_ms()
+                        .iter()
+                        .map(|(_, v)| format!("{v:.3}"))
+                        .collect();
                     ms.join(",")
                 },
             );

@@ -65,7 +65,10 @@ fn bench(c: &mut Criterion) {
         .propagate(&ctx, &volumes, Some(&geometry), &options)
         .unwrap();
     for (k, (c, g)) in want.iter().zip(&got).enumerate() {
-        let scale = c.as_slice().iter().fold(0.0f64, |m, &v| m.max(v.abs() as f64));
+        let scale = c
+            .as_slice()
+            .iter()
+            .fold(0.0f64, |m, &v| m.max(v.abs() as f64));
         let worst = c
             .as_slice()
             .iter()
@@ -110,7 +113,10 @@ fn bench(c: &mut Criterion) {
         gpu_ms[5],
         cpu_ms[5],
         gpu_ms[5] / cpu_ms[5],
-        load.split_whitespace().take(3).collect::<Vec<_>>().join(" ")
+        load.split_whitespace()
+            .take(3)
+            .collect::<Vec<_>>()
+            .join(" ")
     );
 }
 

@@ -17,10 +17,10 @@
 use crate::context::new_buffer;
 use crate::context::{GpuContext, GpuError};
 use crate::frame::{Camera, Light, LightKind, SceneData, NO_OBJECT, NO_SHADOW};
-use crate::timing::{PassTimer, PassTimes, Stage};
 use crate::light_views::{
     orthographic, perspective_from, reach, spot_half_angle, up_for, CUBE_FACES,
 };
+use crate::timing::{PassTimer, PassTimes, Stage};
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3};
 use wgpu::util::DeviceExt;
