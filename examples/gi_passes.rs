@@ -80,6 +80,7 @@ fn main() -> Result<()> {
     let mut rows: Vec<Vec<String>> = stages.iter().map(|s| vec![s.to_string()]).collect();
     let mut totals = Vec::new();
     let mut cpu_propagation = 0.0;
+    let mut looked_up = 0;
     // The stage each timed closure closes (the readback is wall clock only).
     let marks = [
         Stage::Direct,
@@ -169,15 +170,32 @@ fn main() -> Result<()> {
                 + 1e-6;
             run(&mut |enc| {
                 inject.encode(&ctx, enc, &ibind, &cascades, &batches, bound)?;
+                inject.encode_counts_copy(enc);
                 Ok(())
             })?;
+            // As the renderer does: the lookup samples only the cascades that received VPLs
+            // (exact; the propagation below still runs all of them, as the CPU one does).
+            let active: Vec<bool> = inject
+                .read_counts(&ctx)?
+                .vpls
+                .iter()
+                .map(|&v| v > 0)
+                .collect();
+            looked_up = active.iter().filter(|&&a| a).count();
             lpv.set_geometry(true);
             run(&mut |enc| {
                 lpv.encode(&ctx, enc, &settings.propagation)?;
                 Ok(())
             })?;
             run(&mut |enc| {
-                lookup.encode_volumes(&ctx, enc, &lpv, &cascades, &settings.lookup)?;
+                lookup.encode_volumes_active(
+                    &ctx,
+                    enc,
+                    &lpv,
+                    &cascades,
+                    &settings.lookup,
+                    Some(&active),
+                )?;
                 lookup.encode_compose(enc, &compose);
                 Ok(())
             })?;
@@ -286,6 +304,7 @@ fn main() -> Result<()> {
             .collect::<Vec<_>>()
             .join(" ")
     );
+    println!("the lookup samples {looked_up} of {k} cascades (the others received no VPL)");
     if let Some(gpu) = rows[4].get(2).and_then(|c| c.parse::<f64>().ok()) {
         println!(
             "propagation, GPU time / CPU specification ({}×{}): {:.2}",

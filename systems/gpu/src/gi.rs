@@ -306,12 +306,13 @@ impl GiPasses {
             self.lpv
                 .encode_active(ctx, &mut enc, &self.settings.propagation, active.as_deref())?;
             self.mark(&mut enc, Stage::Propagation);
-            self.lookup.encode_volumes(
+            self.lookup.encode_volumes_active(
                 ctx,
                 &mut enc,
                 &self.lpv,
                 cascades,
                 &self.settings.lookup,
+                active.as_deref(),
             )?;
             report.lpv_runs += 1;
             self.injected_now = true;

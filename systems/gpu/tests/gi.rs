@@ -508,6 +508,76 @@ fn lookup_matches_the_cpu_specification() {
     }
 }
 
+/// Cascades nothing was injected into are neither propagated nor looked up
+/// (`encode_active`, `encode_volumes_active`): the lookup then gives the same bits as
+/// sampling their all-zero volumes, and matches the CPU specification over the full set.
+#[test]
+fn lookup_of_empty_cascades_is_skipped_exactly() {
+    let ctx = ctx();
+    let cascades = config().cascades_around(Vec3::new(0.1, 0.2, -0.3)).unwrap();
+    let mut rng = Lcg(23);
+    let texels = random_texels(&mut rng, 800);
+    let mut injected: Vec<ShVolume> = cascades
+        .iter()
+        .map(|c| ShVolume::new(c.resolution))
+        .collect();
+    inject_vpls(&cascades, &mut injected, &texels).unwrap();
+    // Only the coarsest cascade holds light.
+    for v in injected.iter_mut().take(2) {
+        *v = ShVolume::new(v.resolution());
+    }
+    let options = PropagationOptions::default();
+    let volumes = eyelight_lpv::propagate(&injected, None, &options).unwrap();
+    let mut lpv = LpvPropagationPass::new(&ctx, &[8, 8, 8]).unwrap();
+    lpv.upload(&ctx, &injected, None).unwrap();
+    let active = [false, false, true];
+    let lookup = LpvLookupPass::new(&ctx, 8, 3, 4, 4).unwrap();
+    let points: Vec<([f32; 3], [f32; 3])> = (0..2000)
+        .map(|_| {
+            let r = 4.5;
+            let p = Vec3::new(rng.range(-r, r), rng.range(-r, r), rng.range(-r, r));
+            (p.into(), rng.unit().into())
+        })
+        .collect();
+    let look = LookupOptions { dampen: true };
+    let run = |mask: Option<&[bool]>| {
+        let mut enc = ctx.device.create_command_encoder(&Default::default());
+        lpv.encode_active(&ctx, &mut enc, &options, mask).unwrap();
+        lookup
+            .encode_volumes_active(&ctx, &mut enc, &lpv, &cascades, &look, mask)
+            .unwrap();
+        ctx.queue.submit([enc.finish()]);
+        lookup
+            .lookup_points(&ctx, &cascades, &look, &points)
+            .unwrap()
+    };
+    let masked = run(Some(&active));
+    let full = run(None);
+    let bits = |v: &[[f32; 3]]| -> Vec<u32> { v.iter().flatten().map(|x| x.to_bits()).collect() };
+    assert_eq!(
+        bits(&masked),
+        bits(&full),
+        "skipping empty cascades changed bits"
+    );
+    let mut worst = 0.0f64;
+    let mut scale = 0.0f64;
+    for ((p, n), g) in points.iter().zip(&masked) {
+        let c = indirect_irradiance(&cascades, &volumes, Vec3::from(*p), Vec3::from(*n), &look)
+            .unwrap();
+        for (a, b) in c.iter().zip(g) {
+            worst = worst.max((*a as f64 - *b as f64).abs());
+            scale = scale.max(*a as f64);
+        }
+    }
+    assert!(scale > 0.0);
+    assert!(worst <= 1e-5 * scale, "lookup: {worst} > 1e-5 × {scale}");
+    // A mask of the wrong length is an error, not a panic.
+    let mut enc = ctx.device.create_command_encoder(&Default::default());
+    assert!(lookup
+        .encode_volumes_active(&ctx, &mut enc, &lpv, &cascades, &look, Some(&[true]))
+        .is_err());
+}
+
 /// The scene's surface samples (`eyelight_gpu::inject::samples`), moved on the GPU by a
 /// rotation and a translation of their object: the same points, normals and areas as the CPU
 /// specification's samples (`eyelight_lpv::sample_triangles`) moved by the same matrix

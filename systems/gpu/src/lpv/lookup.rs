@@ -19,6 +19,7 @@ use crate::direct::pipeline::{
 use crate::direct::DirectRenderer;
 use bytemuck::{Pod, Zeroable};
 use eyelight_lpv::{Cascade, LookupOptions};
+use std::sync::atomic::{AtomicU32, Ordering};
 
 /// The lookup shader (with the G-buffer position reconstruction, `direct::POSITION_SHADER`).
 pub const LOOKUP_SHADER: &str = concat!(
@@ -35,6 +36,7 @@ struct GridUniform {
     info: [u32; 4],
     blend: [f32; 4],
     cascades: [[f32; 4]; MAX_CASCADES],
+    active: [u32; 4],
 }
 
 /// The lookup and composition pass for cascades of one resolution and count.
@@ -53,6 +55,8 @@ pub struct LpvLookupPass {
     pack_pipeline: wgpu::ComputePipeline,
     /// Per cascade: `(N, k, 0, 0)`, written once.
     pack_params: Vec<wgpu::Buffer>,
+    /// Bit k: cascade k is looked up (set by [`Self::encode_volumes_active`]).
+    active: AtomicU32,
 }
 
 impl LpvLookupPass {
@@ -130,6 +134,7 @@ impl LpvLookupPass {
                 pack_pipeline: compute_pipeline(d, "lpv pack", &pk, &pack_module, "pack_volume"),
                 pack_layout,
                 pack_params,
+                active: AtomicU32::new((1u32 << count) - 1),
                 n,
                 count,
                 grid: buf(
@@ -162,6 +167,35 @@ impl LpvLookupPass {
         cascades: &[Cascade],
         options: &LookupOptions,
     ) -> Result<(), GpuError> {
+        self.encode_volumes_active(ctx, enc, lpv, cascades, options, None)
+    }
+
+    /// As [`Self::encode_volumes`], the lookups from now on sampling only the cascades marked
+    /// in `active` (all when `None`): exact for a cascade nothing was injected into (its
+    /// volume is zero, so it adds `w·max(0, 0) = 0`), as
+    /// [`LpvPropagationPass::encode_active`] leaves it. Saves a third of the lookup per
+    /// empty cascade of three. Errors when `active` has the wrong length.
+    pub fn encode_volumes_active(
+        &self,
+        ctx: &GpuContext,
+        enc: &mut wgpu::CommandEncoder,
+        lpv: &LpvPropagationPass,
+        cascades: &[Cascade],
+        options: &LookupOptions,
+        active: Option<&[bool]>,
+    ) -> Result<(), GpuError> {
+        if active.is_some_and(|a| a.len() != self.count) {
+            return Err(GpuError::Unsupported(format!(
+                "an activity mask of {} cascades for a lookup of {}",
+                active.map_or(0, |a| a.len()),
+                self.count
+            )));
+        }
+        let on = |k: usize| active.is_none_or(|a| a[k]);
+        let mask = (0..self.count)
+            .filter(|&k| on(k))
+            .fold(0, |m, k| m | 1 << k);
+        self.active.store(mask, Ordering::Relaxed);
         self.write_grid(ctx, cascades, options, 0)?;
         let len = 12 * (self.n as u64).pow(3) * 4;
         let mut groups = Vec::with_capacity(self.count);
@@ -174,6 +208,9 @@ impl LpvLookupPass {
                     "propagation cascade {k} holds {} bytes, the lookup expects {len}",
                     acc.size()
                 )));
+            }
+            if !on(k) {
+                continue;
             }
             groups.push(buffer_group(
                 &ctx.device,
@@ -218,6 +255,7 @@ impl LpvLookupPass {
                 cascades[0].camera.z,
             ],
             cascades: [[0.0; 4]; MAX_CASCADES],
+            active: [self.active.load(Ordering::Relaxed), 0, 0, 0],
         };
         for (k, c) in cascades.iter().enumerate() {
             let o = c.origin_cell.as_vec3();

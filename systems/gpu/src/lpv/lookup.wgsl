@@ -14,6 +14,8 @@ struct Grid {
     blend: vec4<f32>,
     // Per cascade: origin cell xyz (as f32), cell size (m).
     cascades: array<vec4<f32>, 8>,
+    // x: bit k set = cascade k holds light (an empty one adds exactly 0 and is not sampled).
+    lit: vec4<u32>,
 }
 
 struct View {
@@ -143,6 +145,9 @@ fn irradiance(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
     let m = -n;
     let lobe = vec4<f32>(COSINE_LOBE_C0, -COSINE_LOBE_C1 * m.y, COSINE_LOBE_C1 * m.z, -COSINE_LOBE_C1 * m.x);
     for (var k = 0u; k < grid.info.y; k++) {
+        if (((grid.lit.x >> k) & 1u) == 0u) {
+            continue;
+        }
         let w = weight(k, p);
         if (w == 0.0) {
             continue;
