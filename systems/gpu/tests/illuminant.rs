@@ -716,3 +716,49 @@ fn surface_irradiance_with_indirect_light_adds_the_lpv_irradiance_of_each_pixel(
         );
     }
 }
+
+/// The frame report's per-stage GPU times (`eyelight_gpu::timing`): measured exactly when the
+/// device has timestamps between passes; a frame that injects and propagates times every
+/// stage it ran; a repeated frame, which skips RSMs, injection and propagation (the
+/// renderer's static-frame skip), reports exactly 0 for those stages and still times its
+/// direct light and lookup.
+#[test]
+fn frame_report_carries_per_stage_gpu_times_and_zero_for_skipped_stages() {
+    let half = 3.0;
+    let mut data = scene(vec![Material::new([0.8, 0.6, 0.4], [0.0; 3])]);
+    rect(&mut data, 1, 0.0, [-half, -half], [half, half], 0);
+    let cam = Camera {
+        position: Vec3::new(0.2, 1.2, 0.9),
+        forward: Vec3::new(0.1, -1.0, -0.3).normalize(),
+        ..camera()
+    };
+    let lights = [Light::point(
+        Vec3::new(-0.5, 2.0, 0.0),
+        Vec3::new(200.0, 180.0, 150.0),
+    )];
+    let mut rig = Rig::new(&data, [0.0; 3], true, 8);
+    let timed = rig.ctx.device.features().contains(
+        eyelight_gpu::wgpu::Features::TIMESTAMP_QUERY
+            | eyelight_gpu::wgpu::Features::TIMESTAMP_QUERY_INSIDE_ENCODERS,
+    );
+    let (_, _, first) = rig.frame(&cam, &lights, Parts::default());
+    let (_, _, second) = rig.frame(&cam, &lights, Parts::default());
+    assert_eq!(first.gpu.measured, timed, "{:?}", first.gpu);
+    assert_eq!(second.gpu.measured, timed, "{:?}", second.gpu);
+    assert_eq!((first.lpv_runs, second.lpv_skips), (1, 1));
+    if !timed {
+        assert_eq!(first.gpu.total_ns(), 0);
+        return;
+    }
+    let g = first.gpu;
+    assert!(g.direct_ns > 0 && g.rsm_ns > 0, "{g:?}");
+    assert!(g.injection_ns + g.propagation_ns + g.lookup_ns > 0, "{g:?}");
+    let s = second.gpu;
+    assert_eq!(
+        (s.rsm_ns, s.injection_ns, s.propagation_ns),
+        (0, 0, 0),
+        "{s:?}"
+    );
+    assert!(s.direct_ns > 0, "{s:?}");
+    assert_eq!(s.total_ns(), s.direct_ns + s.lookup_ns);
+}
