@@ -117,7 +117,8 @@ impl PassTimer {
         let set = d.create_query_set(&wgpu::QuerySetDescriptor {
             label: Some("pass timestamps"),
             ty: wgpu::QueryType::Timestamp,
-            count: CAPACITY,
+            // The last one is the scratch of `write`.
+            count: CAPACITY + 1,
         });
         use wgpu::BufferUsages as U;
         let bytes = CAPACITY as u64 * 8;
@@ -145,7 +146,7 @@ impl PassTimer {
         let mut s = self.lock();
         s.marks.clear();
         s.resolved = 0;
-        enc.write_timestamp(&s.set, 0);
+        write(enc, &s.set, 0);
         s.marks.push(Stage::Start);
     }
 
@@ -157,7 +158,7 @@ impl PassTimer {
         if i == 0 || i >= CAPACITY {
             return;
         }
-        enc.write_timestamp(&s.set, i);
+        write(enc, &s.set, i);
         s.marks.push(stage);
     }
 
@@ -187,6 +188,15 @@ impl PassTimer {
         s.resolved = 0;
         Ok(times_of(&ticks, &s.marks[..count], self.period))
     }
+}
+
+/// Writes timestamp `index`, then a scratch one that is never read: lavapipe takes a
+/// timestamp's value only when its rasterizer next flushes (the flush a later timestamp
+/// triggers), so without the second write a mark would read the time at the next mark and
+/// move a stage's time into its neighbour. On other devices the extra write costs one query.
+fn write(enc: &mut wgpu::CommandEncoder, set: &wgpu::QuerySet, index: u32) {
+    enc.write_timestamp(set, index);
+    enc.write_timestamp(set, CAPACITY);
 }
 
 /// The stage times from timestamps `ticks` (one per mark) at `period` ns per tick; a
