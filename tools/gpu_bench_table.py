@@ -32,7 +32,7 @@ def main():
     rows = []
     for line in gi.splitlines():
         cells = [c.strip() for c in line.strip().strip("|").split("|")]
-        if len(cells) == 3 and not line.startswith("|---") and cells[0] != "pass":
+        if len(cells) == 3 and cells[0] != "pass" and not set(cells[0]) <= set("-: "):
             rows.append(cells)
     print(f"adapter: {adapter}")
     print(f"date: {datetime.date.today().isoformat()}; load average: {load.group(1) if load else '?'}")
@@ -43,7 +43,11 @@ def main():
         print(f"| {name} | {wall} | {gpu} |")
     m = re.search(r"propagation: GPU ([\d.]+) ms .*CPU specification ([\d.]+) ms", lpv)
     if m:
-        print(f"| LPV propagation alone (3 × 32³ × 8), GPU / CPU specification | {m.group(2)} (CPU) | {m.group(1)} |")
+        ratio = float(m.group(1)) / float(m.group(2))
+        print(
+            f"| LPV propagation alone (3 × 32³ × 8): CPU specification (wall) and GPU, "
+            f"GPU / CPU = {ratio:.2f} | {m.group(2)} | {m.group(1)} |"
+        )
     v = criterion_median(vis, "gpu whole frame (wb + stats + adaptation + reinhard)")
     if v is not None:
         print(f"| visual system per frame (wb + stats + adaptation + reinhard) | {v:.3f} | – |")
