@@ -677,37 +677,87 @@ pub fn vpl_warning(report: &FrameReport) -> Option<String> {
 }
 
 /// `gi` with its finest LPV cell fitted to `scene` seen from `camera` (m):
-/// `eyelight_lpv::LpvConfig::fitted_cell_size` over the scene's bounds (the
-/// rule and why are there). `None` stays `None`; a scene without geometry
+/// `eyelight_lpv::LpvConfig::fitted_cell_size_near` over the scene's bounds
+/// and the camera's surroundings (`eyelight_scene::probe::surroundings`; the
+/// rules and why are there). `None` stays `None`; a scene without geometry
 /// keeps the configured size. What `eyelight render` (unless
-/// `--lpv-cell-size` is given), the walkthrough (its camera at tick 0),
-/// the sweep and [`GpuRenderer::new`] use, so they agree on the cascades.
+/// `--lpv-cell-size` is given), the sweep and [`GpuRenderer::new`] use, so
+/// they agree on the cascades; a walkthrough uses [`fit_to_walk`].
 pub fn fit_to_scene(
     gi: Option<GiSettings>,
     scene: &Scene,
     camera: Vec3,
 ) -> Result<Option<GiSettings>> {
+    fit_to_walk(gi, scene, camera, &[camera])
+}
+
+/// `gi` fitted to a walk through `scene` that starts at `start` and passes
+/// `cameras` (m): the whole-scene cell from `start`
+/// (`LpvConfig::fitted_cell_size`), made finer only when every camera of the
+/// walk stands in surroundings that need finer cells, to the cell the most
+/// open of them needs (one fixed cell serves the whole walk, so it is the
+/// one the walk's widest place needs; a walk that comes into the open keeps
+/// the whole-scene cell).
+pub fn fit_to_walk(
+    gi: Option<GiSettings>,
+    scene: &Scene,
+    start: Vec3,
+    cameras: &[Vec3],
+) -> Result<Option<GiSettings>> {
     let (Some(mut g), Some(b)) = (gi, scene.bounds()) else {
         return Ok(gi);
     };
-    g.config = g
+    let whole = g
         .config
-        .fitted(b.min, b.max, camera)
+        .fitted_cell_size(b.min, b.max, start)
         .context("fitting the LPV cells to the scene")?;
+    let mut s = 0.0f32;
+    for &c in cameras {
+        let near = eyelight_scene::probe::surroundings(scene, c);
+        let sc = g
+            .config
+            .fitted_cell_size_near(b.min, b.max, start, near)
+            .context("fitting the LPV cells to the scene")?;
+        s = s.max(sc);
+    }
+    g.config.finest_cell_size = if cameras.is_empty() {
+        whole
+    } else {
+        s.min(whole)
+    };
     Ok(Some(g))
 }
 
+/// Most camera positions of a walkthrough [`scenario_gi`] probes (evenly
+/// spaced ticks).
+const WALK_PROBES: u64 = 256;
+
 /// The GPU renderer settings of a walkthrough: the scenario's
 /// `stages.renderer` ([`gi_settings_of`]) with the cells fitted to `scene`
-/// from the camera at tick 0 ([`fit_to_scene`]) — one derivation for
-/// `eyelight run`, the world's cascade snapping and the tests, so the
-/// renderer and the world agree on the cascades.
+/// along the walk ([`fit_to_walk`]: from the camera at tick 0, and at up to
+/// [`WALK_PROBES`] evenly spaced ticks) — one derivation for `eyelight run`,
+/// the world's cascade snapping and the tests, so the renderer and the
+/// world agree on the cascades.
 pub fn scenario_gi(
     scenario: &eyelight_scene::scenario::Scenario,
     scene: &Scene,
 ) -> Result<Option<GiSettings>> {
     let start = scenario.camera_at(0, scene).position;
-    fit_to_scene(gi_settings_of(&scenario.stages.renderer), scene, start)
+    let ticks = scenario.ticks();
+    let step = scenario.clock().step_ns;
+    let n = ticks.min(WALK_PROBES).max(1);
+    let cameras: Vec<Vec3> = (0..=n)
+        .map(|k| {
+            let tick = k * ticks / n;
+            scenario.camera_at(tick * step, scene).position
+        })
+        .collect();
+    fit_to_walk(
+        gi_settings_of(&scenario.stages.renderer),
+        scene,
+        start,
+        &cameras,
+    )
 }
 
 /// The renderer settings of a scenario's `stages.renderer` (`None` for

@@ -21,7 +21,9 @@
 //!   gi_render` rewrites the goldens. Re-minted on 2026-12-21 on purpose, when the default LPV
 //!   changed (docs/gi.md): the finest cell fitted to the scene (was 0.25 m), the geometry
 //!   volume from the scene's surface samples (was the RSMs and the camera G-buffer), the
-//!   cascade blending centred on the camera, and the blocking gain 4/3.
+//!   cascade blending centred on the camera, and the blocking gain 4/3. The cloister's
+//!   re-minted on 2026-12-25, when directional lights got cascaded shadow maps (its sun's
+//!   shadows are sharper; the other scenes' frames did not change).
 
 use std::path::{Path, PathBuf};
 

@@ -120,12 +120,16 @@ def write_ply(path, positions, faces):
             f.write(struct.pack("<B3i", 3, *t))
 
 
-def mitsuba_scene(name, emitters, width, height, spp, seed, tmp):
+def mitsuba_scene(name, emitters, width, height, spp, seed, tmp, path=None, max_depth=3):
+    """The Mitsuba 3 scene of a glTF file (`assets/scenes/<name>.gltf` unless
+    `path` is given), rendered by `path` with `max_depth` (2: direct light
+    only, 3: one indirect bounce, -1: every bounce)."""
     import mitsuba as mi
 
-    doc, accessor = load_gltf(os.path.join(ROOT, "assets", "scenes", name + ".gltf"))
+    path = path or os.path.join(ROOT, "assets", "scenes", name + ".gltf")
+    doc, accessor = load_gltf(path)
     lights = doc.get("extensions", {}).get("KHR_lights_punctual", {}).get("lights", [])
-    d = {"type": "scene", "integrator": {"type": "path", "max_depth": 3, "hide_emitters": False}}
+    d = {"type": "scene", "integrator": {"type": "path", "max_depth": max_depth, "hide_emitters": False}}
     camera = None
     for k, (n, m) in enumerate(world_nodes(doc)):
         if "mesh" in n:
@@ -176,8 +180,23 @@ def mitsuba_scene(name, emitters, width, height, spp, seed, tmp):
                 d["light_%d" % k] = {"type": "directional", "direction": dirn, "irradiance": {"type": "rgb", "value": rgb}}
             elif l["type"] == "point":
                 d["light_%d" % k] = {"type": "point", "position": m[:3, 3].tolist(), "intensity": {"type": "rgb", "value": rgb}}
+            elif l["type"] == "spot":
+                # Mitsuba's falloff is linear in angle between beam_width and
+                # cutoff_angle, glTF's is t² with t linear in cos: the two
+                # agree outside that ring only (keep it narrow).
+                cone = l.get("spot", {})
+                pos = m[:3, 3]
+                fwd = m[:3, :3] @ np.array([0, 0, -1.0])
+                up = m[:3, :3] @ np.array([0, 1.0, 0])
+                d["light_%d" % k] = {
+                    "type": "spot",
+                    "to_world": mi.ScalarTransform4f().look_at(origin=pos.tolist(), target=(pos + fwd).tolist(), up=up.tolist()),
+                    "intensity": {"type": "rgb", "value": rgb},
+                    "cutoff_angle": math.degrees(cone.get("outerConeAngle", math.pi / 4)),
+                    "beam_width": math.degrees(cone.get("innerConeAngle", 0.0)),
+                }
             else:
-                sys.exit("%s: spot lights have no exact Mitsuba counterpart (glTF's cone falloff)" % name)
+                sys.exit("%s: light type %s has no Mitsuba counterpart here" % (name, l["type"]))
     d["sensor"] = camera
     return d
 

@@ -225,9 +225,16 @@ impl GiPasses {
             report.without_rsm = self.without_rsm;
         } else {
             let snap = cascades.first().map_or(0.25, |c| c.cell_size);
-            let r = self
-                .rsm
-                .encode_rsm(ctx, &mut enc, scene, &self.rsm_binding, lights, snap)?;
+            let bounds = crate::rsm::rsm_bounds(scene.bounds(), cascades);
+            let r = self.rsm.encode_rsm(
+                ctx,
+                &mut enc,
+                scene,
+                &self.rsm_binding,
+                lights,
+                bounds,
+                snap,
+            )?;
             report.rsm_layers = r.layers;
             report.without_rsm = r.without_rsm;
             self.without_rsm = r.without_rsm;

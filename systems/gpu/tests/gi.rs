@@ -145,7 +145,15 @@ fn rsm_texels_and_views(
         .write_buffer(rsm.texels(), 0, bytemuck::cast_slice(&nan));
     let mut enc = ctx.device.create_command_encoder(&Default::default());
     let report = rsm
-        .encode_rsm(ctx, &mut enc, &scene, &binding, lights, 0.25)
+        .encode_rsm(
+            ctx,
+            &mut enc,
+            &scene,
+            &binding,
+            lights,
+            scene.bounds(),
+            0.25,
+        )
         .unwrap();
     ctx.queue.submit([enc.finish()]);
     let count = rsm.texel_count() as u64;

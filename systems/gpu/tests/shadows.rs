@@ -23,10 +23,18 @@ const ALBEDO: f32 = 0.6;
 const OCC: f32 = 0.6;
 const OCC_Y: f32 = 1.0;
 
+/// Half-width of the plane, m, in the tests but the wide-ground one.
+const GROUND: f32 = 8.0;
+
 fn scene() -> SceneData {
+    scene_on(GROUND)
+}
+
+/// The occluder over a plane `ground` m half-wide.
+fn scene_on(ground: f32) -> SceneData {
     let mut vertices = Vec::new();
     let mut indices = Vec::new();
-    for (y, half) in [(0.0f32, 8.0f32), (OCC_Y, OCC)] {
+    for (y, half) in [(0.0f32, ground), (OCC_Y, OCC)] {
         let base = vertices.len() as u32;
         for (x, z) in [(-half, -half), (half, -half), (half, half), (-half, half)] {
             vertices.push(Vertex {
@@ -62,6 +70,10 @@ fn camera() -> Camera {
 /// The first surface the ray through pixel (x, y) meets: the occluder
 /// (None: the test skips it) or the plane (Some(point)).
 fn plane_hit(cam: &Camera, x: u32, y: u32) -> Option<Vec3> {
+    plane_hit_on(cam, x, y, GROUND)
+}
+
+fn plane_hit_on(cam: &Camera, x: u32, y: u32, ground: f32) -> Option<Vec3> {
     let (f, s, u) = cam.basis();
     let t = (0.5 * cam.fov_y).tan();
     let nx = (x as f32 + 0.5) / W as f32 * 2.0 - 1.0;
@@ -73,7 +85,7 @@ fn plane_hit(cam: &Camera, x: u32, y: u32) -> Option<Vec3> {
         return None;
     }
     let p = at(0.0);
-    (p.x.abs() <= 8.0 && p.z.abs() <= 8.0).then_some(p)
+    (p.x.abs() <= ground && p.z.abs() <= ground).then_some(p)
 }
 
 /// Signed distance (m, in the occluder's plane) of where the ray from `p`
@@ -85,9 +97,20 @@ fn blocked_by(p: Vec3, towards_light: Vec3) -> f32 {
 }
 
 fn check(name: &str, light: Light, irradiance: impl Fn(Vec3) -> (Vec3, Vec3), margin: f32) {
+    check_on(name, light, irradiance, margin, GROUND)
+}
+
+fn check_on(
+    name: &str,
+    light: Light,
+    irradiance: impl Fn(Vec3) -> (Vec3, Vec3),
+    margin: f32,
+    ground: f32,
+) {
+    let plane_hit = |cam: &Camera, x: u32, y: u32| plane_hit_on(cam, x, y, ground);
     let ctx = GpuContext::new().unwrap_or_else(|e| panic!("{e}"));
     let mut r = DirectRenderer::new(&ctx, W, H).unwrap();
-    let buffers = SceneBuffers::new(&ctx, &scene()).unwrap();
+    let buffers = SceneBuffers::new(&ctx, &scene_on(ground)).unwrap();
     let binding = r.bind(&ctx, &buffers);
     let (frame, report) = r
         .render(&ctx, &buffers, &binding, &camera(), &[light])
@@ -179,6 +202,22 @@ fn a_directional_light_casts_the_umbra_of_the_occluder() {
         Light::directional(dir, e),
         |_| (e * -dir.y, -dir),
         0.08,
+    );
+}
+
+/// The sun over a 60 m plane: one map over the whole plane has 8.5 cm texels (1024 over
+/// 2·42.4 m), and its 3 × 3 filter and 1.5-texel normal offset blur and move the umbra's edge
+/// by ~15 cm; the cascade around the camera keeps it within 5 cm.
+#[test]
+fn the_sun_over_a_wide_ground_keeps_the_umbra_sharp() {
+    let dir = Vec3::new(0.4, -1.0, 0.3).normalize();
+    let e = Vec3::splat(2000.0);
+    check_on(
+        "directional, 60 m ground",
+        Light::directional(dir, e),
+        |_| (e * -dir.y, -dir),
+        0.05,
+        30.0,
     );
 }
 

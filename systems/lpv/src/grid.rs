@@ -130,6 +130,42 @@ impl LpvConfig {
         Ok(s)
     }
 
+    /// [`Self::fitted_cell_size`], made finer where the camera stands in a smaller space: with
+    /// `surroundings` = `R` the reach of that space (m; the farthest of the nearest surfaces
+    /// around the camera, `eyelight_scene::probe::surroundings`), the coarsest cascade's
+    /// interior, `(N/2 − 3/2 − b)·2^(C−1)` finest cells from the camera, is made to hold `2R`
+    /// (so the cascade below it holds the space itself):
+    ///
+    /// ```text
+    /// s_near = 2^⌈log₂(2R / ((N/2 − 3/2 − b) · 2^(C−1)))⌉,   s = min(s_scene, s_near)
+    /// ```
+    ///
+    /// Why: the whole-scene rule alone sizes the cells of a closed room by its sunlit
+    /// surroundings (a 4 m room on a 60 m lawn gets 1 m cells, four across the room, and the
+    /// outside's light flows through its walls). VPLs beyond the coarsest cascade are dropped
+    /// (counted in the frame report), which is what a closed room wants and what an open place
+    /// (no surroundings: `None`) never gets. Errors as [`Self::fitted_cell_size`].
+    pub fn fitted_cell_size_near(
+        &self,
+        lo: Vec3,
+        hi: Vec3,
+        camera: Vec3,
+        surroundings: Option<f32>,
+    ) -> Result<f32, LpvError> {
+        let whole = self.fitted_cell_size(lo, hi, camera)?;
+        let Some(near) = surroundings.filter(|d| d.is_finite() && *d > 0.0) else {
+            return Ok(whole);
+        };
+        let cells = (self.resolution as f32 / 2.0 - 1.5 - self.blend_cells).max(0.5);
+        let coarsest = (1u32 << (self.cascades - 1)) as f32;
+        let need = 2.0 * near / (cells * coarsest);
+        let mut s = FITTED_MIN_CELL;
+        while s < need && s < FITTED_MAX_CELL {
+            s *= 2.0;
+        }
+        Ok(s.min(whole))
+    }
+
     /// This configuration with [`Self::fitted_cell_size`] as its finest cell size.
     pub fn fitted(self, lo: Vec3, hi: Vec3, camera: Vec3) -> Result<LpvConfig, LpvError> {
         Ok(LpvConfig {

@@ -196,3 +196,32 @@ fn a_wall_of_surface_samples_blocks_as_its_area_says_wherever_the_camera_stands(
     let want = (std::f64::consts::PI.sqrt() / 2.0) * (4.0 / 3.0) * 4.0 / (0.25 * 0.25);
     assert!((sum / want - 1.0).abs() < 1e-4, "{sum} vs {want}");
 }
+
+#[test]
+fn a_closed_room_on_a_wide_lawn_gets_cells_for_the_room() {
+    // The default grid: 32 cells, 3 cascades, blend 2: the finest interior reaches
+    // 32/2 − 3/2 − 2 = 12.5 cells from the camera.
+    let base = LpvConfig::default();
+    let cells = base.resolution as f32 / 2.0 - 1.5 - base.blend_cells;
+    assert_eq!(cells, 12.5);
+    // A 60 m lawn: the whole-scene rule needs 30 m / (12.5 · 4) = 0.6 m → 1 m.
+    let (lo, hi, eye) = (
+        Vec3::new(-30.0, -0.1, -30.0),
+        Vec3::new(30.0, 2.7, 30.0),
+        Vec3::new(0.0, 1.6, 0.0),
+    );
+    assert_eq!(base.fitted_cell_size(lo, hi, eye).unwrap(), 1.0);
+    // Standing in a room that reaches 5 m: 2·5 / (12.5 · 4) = 0.2 → 0.25 m, and the coarsest
+    // cascade's interior (12.5 · 4 · s from the camera) then holds 10 m, half of it not.
+    let s = base.fitted_cell_size_near(lo, hi, eye, Some(5.0)).unwrap();
+    assert_eq!(s, 0.25);
+    assert!(cells * 4.0 * s >= 10.0 && cells * 4.0 * s / 2.0 < 10.0);
+    // In the open (no surroundings), or surroundings wider than the scene: the whole-scene
+    // cell.
+    assert_eq!(base.fitted_cell_size_near(lo, hi, eye, None).unwrap(), 1.0);
+    assert_eq!(
+        base.fitted_cell_size_near(lo, hi, eye, Some(500.0))
+            .unwrap(),
+        1.0
+    );
+}

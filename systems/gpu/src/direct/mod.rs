@@ -18,7 +18,7 @@ use crate::context::new_buffer;
 use crate::context::{GpuContext, GpuError};
 use crate::frame::{Camera, Light, LightKind, SceneData, NO_OBJECT, NO_SHADOW};
 use crate::light_views::{
-    orthographic, perspective_from, reach, spot_half_angle, up_for, CUBE_FACES,
+    directional_cascades, perspective_from, reach, spot_half_angle, CUBE_FACES,
 };
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3};
@@ -346,6 +346,10 @@ struct ShadowParams {
     /// The object the layer's light sits inside (not drawn into its map),
     /// or `NO_OBJECT`.
     skip_object: u32,
+    /// The layer to look in when a point falls outside this one's map (the
+    /// next, wider cascade of a directional light), or `NO_SHADOW`.
+    next: u32,
+    _pad: [u32; 3],
 }
 
 /// The direct-lighting renderer for frames of one size.
@@ -533,7 +537,7 @@ impl DirectRenderer {
             );
             let shadow_params = buf(
                 "shadow params",
-                shadow.layers as u64 * 16,
+                shadow.layers as u64 * std::mem::size_of::<ShadowParams>() as u64,
                 U::STORAGE | U::COPY_DST,
             );
             let (shadow_layout, layout) = layouts(
@@ -721,7 +725,7 @@ impl DirectRenderer {
 
     /// Assigns shadow layers to `lights` in order and computes each layer's
     /// view; fills the light, view and parameter tables.
-    fn plan_shadows(&mut self, scene: &SceneBuffers, lights: &[Light]) -> FrameReport {
+    fn plan_shadows(&mut self, scene: &SceneBuffers, lights: &[Light], eye: Vec3) -> FrameReport {
         let mut report = FrameReport::default();
         self.light_table.clear();
         self.view_table.clear();
@@ -731,7 +735,7 @@ impl DirectRenderer {
         let centre = 0.5 * (lo + hi);
         let radius = 0.5 * (hi - lo).length() + self.shadow.margin;
         let margin = self.shadow.margin;
-        for l in lights {
+        for (i, l) in lights.iter().enumerate() {
             let mut l = *l;
             let need = match l.kind() {
                 Some(LightKind::Point) => 6,
@@ -748,22 +752,38 @@ impl DirectRenderer {
             let dir = Vec3::from(l.direction).normalize_or(Vec3::NEG_Y);
             match l.kind() {
                 Some(LightKind::Directional) => {
-                    let cam = Camera {
-                        position: centre - dir * (radius + 0.1),
-                        forward: dir,
-                        up: up_for(dir),
-                        fov_y: 1.0,
-                        near: 0.05,
-                        far: 2.0 * radius + 0.2,
-                    };
-                    self.view_table
-                        .push(orthographic(&cam, radius).to_cols_array_2d());
-                    self.param_table.push(ShadowParams {
-                        texel: 2.0 * radius / size,
-                        perspective: 0.0,
-                        size,
-                        skip_object: l.inside_object,
-                    });
+                    // Cascades when the layers allow, finest first, each
+                    // pointing at the next; a light that gets one layer
+                    // keeps the single whole-scene map.
+                    // The spare layers: what the lights after this one need
+                    // at least stays theirs.
+                    let later: usize = lights[i + 1..]
+                        .iter()
+                        .map(|m| match m.kind() {
+                            Some(LightKind::Point) => 6,
+                            _ => 1,
+                        })
+                        .sum();
+                    let room = (self.shadow.layers as usize - self.view_table.len())
+                        .saturating_sub(later)
+                        .max(1);
+                    let views = directional_cascades(dir, (centre, radius), eye, size, room);
+                    let first = self.view_table.len() as u32;
+                    for (k, (view, half)) in views.iter().enumerate() {
+                        self.view_table.push(view.to_cols_array_2d());
+                        self.param_table.push(ShadowParams {
+                            texel: 2.0 * half / size,
+                            perspective: 0.0,
+                            size,
+                            skip_object: l.inside_object,
+                            next: if k + 1 < views.len() {
+                                first + k as u32 + 1
+                            } else {
+                                NO_SHADOW
+                            },
+                            _pad: [0; 3],
+                        });
+                    }
                 }
                 Some(LightKind::Spot) => {
                     let tan = spot_half_angle(l.cos_outer).tan() * (1.0 + 4.0 / size);
@@ -776,6 +796,8 @@ impl DirectRenderer {
                         perspective: 1.0,
                         size,
                         skip_object: l.inside_object,
+                        next: NO_SHADOW,
+                        _pad: [0; 3],
                     });
                 }
                 _ => {
@@ -792,6 +814,8 @@ impl DirectRenderer {
                             perspective: 1.0,
                             size,
                             skip_object: l.inside_object,
+                            next: NO_SHADOW,
+                            _pad: [0; 3],
                         });
                     }
                 }
@@ -826,7 +850,7 @@ impl DirectRenderer {
                 lights[k].kind
             )));
         }
-        let report = self.plan_shadows(scene, lights);
+        let report = self.plan_shadows(scene, lights, camera.position);
         let aspect = self.width as f32 / self.height as f32;
         let vp = camera.view_projection(aspect);
         let (f, s, u) = camera.basis();

@@ -49,6 +49,12 @@ struct ShadowParams {
     perspective: f32,
     size: f32,
     skip_object: u32,
+    // The layer to look in when a point falls outside this map (the next,
+    // wider cascade of a directional light), or NO_SHADOW.
+    next: u32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
 }
 
 const NO_SHADOW: u32 = 0xffffffffu;
@@ -77,7 +83,8 @@ const PI: f32 = 3.14159265358979;
 // percentage-closer filtering (Reeves, Salesin & Cook 1987) of depth
 // comparisons, the position pushed 1.5 texels along the normal against
 // self-shadowing ("normal offset"). A point light's cube face is the major
-// axis of p − light. Outside the map's frustum: lit.
+// axis of p − light; a directional light's cascade the finest that holds p.
+// Outside the map's frustum: lit.
 fn visibility(l: Light, p: vec3<f32>, n: vec3<f32>) -> f32 {
     if (l.shadow_layer == NO_SHADOW) {
         return 1.0;
@@ -94,17 +101,30 @@ fn visibility(l: Light, p: vec3<f32>, n: vec3<f32>) -> f32 {
             layer += select(5u, 4u, d.z > 0.0);
         }
     }
-    let sp = shadow_params[layer];
-    var scale = 1.0;
-    if (sp.perspective > 0.5) {
-        scale = length(p - l.position);
+    // A directional light's cascades, finest first: the first whose map
+    // holds the point with the filter's margin; past the last, lit.
+    var sp = shadow_params[layer];
+    var ndc = vec3<f32>(0.0);
+    var uv = vec2<f32>(0.0);
+    loop {
+        var scale = 1.0;
+        if (sp.perspective > 0.5) {
+            scale = length(p - l.position);
+        }
+        let q = shadow_views[layer] * vec4<f32>(p + n * (1.5 * sp.texel * scale), 1.0);
+        if (q.w <= 0.0) {
+            return 1.0;
+        }
+        ndc = q.xyz / q.w;
+        uv = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
+        let m = 2.0 / sp.size;
+        let inside = all(uv >= vec2<f32>(m)) && all(uv <= vec2<f32>(1.0 - m)) && ndc.z <= 1.0;
+        if (inside || sp.next == NO_SHADOW) {
+            break;
+        }
+        layer = sp.next;
+        sp = shadow_params[layer];
     }
-    let q = shadow_views[layer] * vec4<f32>(p + n * (1.5 * sp.texel * scale), 1.0);
-    if (q.w <= 0.0) {
-        return 1.0;
-    }
-    let ndc = q.xyz / q.w;
-    let uv = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
     if (any(uv < vec2<f32>(0.0)) || any(uv > vec2<f32>(1.0)) || ndc.z > 1.0) {
         return 1.0;
     }

@@ -15,6 +15,12 @@ struct ShadowParams {
     perspective: f32,
     size: f32,
     skip_object: u32,
+    // The layer to look in when a point falls outside this map (the next,
+    // wider cascade of a directional light), or NO_SHADOW.
+    next: u32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
 }
 
 @group(0) @binding(0) var<storage, read> shadow_views: array<mat4x4<f32>>;

@@ -108,6 +108,30 @@ struct LayerParams {
     info: [u32; 4],
 }
 
+/// The box the RSMs cover: the scene's bounds `(lo, hi)` clipped to the coarsest cascade's
+/// grid, outside which no VPL is injected. A directional light's orthographic RSM spreads
+/// its `size²` texels over this box, so a large scene around a small cascade (a room's
+/// sunlit surroundings) does not leave the room a handful of VPLs. The scene's bounds when
+/// there is no cascade or the two do not overlap.
+pub fn rsm_bounds((lo, hi): (Vec3, Vec3), cascades: &[eyelight_lpv::Cascade]) -> (Vec3, Vec3) {
+    let Some(c) = cascades
+        .iter()
+        .max_by(|a, b| a.cell_size.total_cmp(&b.cell_size))
+    else {
+        return (lo, hi);
+    };
+    let o = c.origin();
+    let g = (
+        lo.max(o),
+        hi.min(o + Vec3::splat(c.cell_size * c.resolution as f32)),
+    );
+    if g.0.cmplt(g.1).all() {
+        g
+    } else {
+        (lo, hi)
+    }
+}
+
 /// Stride of the per-layer view uniforms (the 256-byte uniform offset alignment).
 const VIEW_STRIDE: u64 = 256;
 
@@ -480,7 +504,8 @@ impl RsmPass {
         }
     }
 
-    /// Plans the views of `lights` (see [`plan_views`]) and records the RSM layers and their
+    /// Plans the views of `lights` (see [`plan_views`]) over `bounds` (the part of the scene
+    /// whose VPLs can be injected: [`rsm_bounds`]) and records the RSM layers and their
     /// packing into [`Self::texels`] (`enc` must be submitted after the queue writes this
     /// makes, as for [`DirectRenderer::encode`]). Light `k`'s texels are
     /// [`Self::light_ranges`]`[k]` layers of `size²` records each.
@@ -491,6 +516,7 @@ impl RsmPass {
         scene: &SceneBuffers,
         binding: &RsmBinding,
         lights: &[Light],
+        bounds: (Vec3, Vec3),
         snap: f32,
     ) -> Result<RsmReport, GpuError> {
         if lights.len() > crate::direct::MAX_LIGHTS {
@@ -500,7 +526,7 @@ impl RsmPass {
                 crate::direct::MAX_LIGHTS
             )));
         }
-        let (ranges, views) = plan_views(lights, scene.bounds(), &self.settings, snap);
+        let (ranges, views) = plan_views(lights, bounds, &self.settings, snap);
         self.ranges = ranges;
         self.views = views;
         let report = RsmReport {
