@@ -6,6 +6,7 @@
 
 pub mod cli;
 pub mod lpv_auto;
+pub mod partial;
 pub mod plot;
 pub mod preview;
 pub mod reference;

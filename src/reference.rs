@@ -86,3 +86,16 @@ pub fn reference_of(
         options,
     )
 }
+
+/// FNV-1a 64 of the frame the path tracer gets: the posed scene (triangles,
+/// materials, textures), the lights and the camera, through their `Debug`
+/// text (every float in its shortest round-trip form, so two frames have
+/// one digest only if their values are equal). Partial renders of one frame
+/// carry it ([`crate::partial`]).
+pub fn scene_digest(scene: &Scene, inputs: &FrameInputs) -> u64 {
+    use std::fmt::Write as _;
+    let posed = posed_scene(scene, inputs);
+    let mut f = crate::partial::Fnv::default();
+    let _ = write!(f, "{posed:?}{:?}{:?}", inputs.lights, inputs.camera);
+    f.0
+}

@@ -8,12 +8,14 @@ pub mod adapt;
 pub mod balance;
 pub mod compare;
 pub mod info;
+pub mod merge;
 pub mod reference;
 pub mod render;
 pub mod run;
 pub mod scenes;
 pub mod sequence;
 pub mod sweep;
+pub mod sweep_shard;
 pub mod tonemap;
 
 /// eyelight: HDR frames as a human eye would see them.
@@ -47,6 +49,8 @@ pub enum Command {
     Render(render::RenderArgs),
     /// Render the CPU path tracer's reference of one frame (cd/m²) with its noise.
     Reference(Box<reference::ReferenceArgs>),
+    /// Join partial references (reference --samples A..B) into the frame of one run, bit for bit.
+    Merge(merge::MergeArgs),
     /// LPV configurations against the path tracer: speed against error (sweep.csv, sweep.png, sweep.md) (GPU).
     Sweep(Box<sweep::SweepArgs>),
     /// Run a scripted walkthrough: frames, stats.csv, contact sheet, adaptation plot, APNG preview; snapshot and resume (GPU).
@@ -123,6 +127,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Render(args) => render::run(&args),
         Command::Run(args) => run::run(&args),
         Command::Reference(args) => reference::run(&args),
+        Command::Merge(args) => merge::run(&args),
         Command::Sweep(args) => sweep::run(&args),
     }
 }

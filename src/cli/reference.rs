@@ -70,6 +70,10 @@ pub struct ReferenceArgs {
     /// Seed of the random streams (each sample of each pixel has its own).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Render only samples A..B of the --spp and write OUT as a partial
+    /// render (any name; `eyelight merge` joins the parts into the frame).
+    #[arg(long, value_name = "A..B", value_parser = crate::partial::parse_range)]
+    pub samples: Option<(u32, u32)>,
 }
 
 /// Whether `p` names a scenario (`.ron`) rather than a glTF scene.
@@ -116,7 +120,7 @@ fn frame(args: &ReferenceArgs) -> anyhow::Result<(Scene, FrameInputs, String)> {
     }
 }
 
-fn write(path: &Path, w: u32, h: u32, pixels: Vec<[f32; 3]>) -> anyhow::Result<()> {
+pub(crate) fn write(path: &Path, w: u32, h: u32, pixels: Vec<[f32; 3]>) -> anyhow::Result<()> {
     let mut img = HdrImage::from_pixels(w, h, pixels);
     img.calibration = Calibration::Absolute;
     Ok(write_image(path, &img, WriteOptions::default())?)
@@ -135,6 +139,20 @@ pub fn run(args: &ReferenceArgs) -> anyhow::Result<ExitCode> {
             "{}: --tick applies to a scenario (.ron), not to a glTF file (one frame)",
             args.input.display()
         )));
+    }
+    if let Some((a, b)) = args.samples {
+        if args.indirect.is_some() || args.variance.is_some() {
+            return Ok(refuse(format_args!(
+                "{}: --samples writes a partial render; --indirect and --variance are written by eyelight merge",
+                args.out.display()
+            )));
+        }
+        if b > args.spp {
+            return Ok(refuse(format_args!(
+                "--samples {a}..{b}: past the render's --spp {}",
+                args.spp
+            )));
+        }
     }
     let (scene, inputs, which) = frame(args)?;
     // Every output's folder before the trace: a bad one costs nothing and no
@@ -165,18 +183,47 @@ pub fn run(args: &ReferenceArgs) -> anyhow::Result<ExitCode> {
     let t0 = Instant::now();
     let mut r = reference_of(&scene, &inputs, w, h, options)
         .with_context(|| format!("{}", args.input.display()))?;
-    let bar = ProgressBar::new(args.spp as u64).with_style(
+    let (first, end) = args.samples.unwrap_or((0, args.spp));
+    r.start_at(first);
+    let bar = ProgressBar::new((end - first) as u64).with_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} spp, {eta} left")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     // Passes of 8 samples: the same bits as one pass (see Reference).
-    while r.samples() < args.spp {
-        let k = (args.spp - r.samples()).min(8);
+    while r.samples() < end - first {
+        let k = (end - first - r.samples()).min(8);
         r.add_samples(k);
         bar.set_position(r.samples() as u64);
     }
     bar.finish_and_clear();
     let took = t0.elapsed().as_secs_f64();
+    if args.samples.is_some() {
+        let header = crate::partial::Header {
+            eyelight: env!("CARGO_PKG_VERSION").to_owned(),
+            input: args.input.display().to_string(),
+            frame: which.clone(),
+            width: w,
+            height: h,
+            bounces: format!("{:?}", args.bounces).to_lowercase(),
+            emitters: format!("{:?}", args.emitters).to_lowercase(),
+            seed: args.seed,
+            jitter: options.jitter,
+            spp: args.spp,
+            first,
+            end,
+            scene: format!("{:016x}", crate::reference::scene_digest(&scene, &inputs)),
+        };
+        let bytes = crate::partial::encode(&header, r.accumulation());
+        eyelight_hdr::write_atomic(&args.out, &bytes)?;
+        println!(
+            "{}: {w}×{h}, {which}, samples {first}..{end} of {}; {took:.1} s ({:.2} Msamples/s); wrote {} (a partial render: eyelight merge)",
+            args.input.display(),
+            args.spp,
+            (w as f64 * h as f64 * (end - first) as f64) / took.max(1e-9) / 1e6,
+            args.out.display()
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
     write(&args.out, w, h, r.mean())?;
     let mut outputs = vec![args.out.display().to_string()];
     if let Some(p) = &args.indirect {

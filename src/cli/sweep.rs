@@ -81,7 +81,8 @@ use eyelight_tonemap::reinhard::ReinhardCurve;
 #[derive(Debug, Args)]
 pub struct SweepArgs {
     /// A glTF scene (.gltf, .glb; its first camera) or a scenario (.ron).
-    pub input: PathBuf,
+    #[arg(required_unless_present = "merge")]
+    pub input: Option<PathBuf>,
     /// The scenario's ticks, comma-separated (scenarios only; default 0).
     #[arg(long, value_name = "LIST")]
     pub ticks: Option<String>,
@@ -113,6 +114,16 @@ pub struct SweepArgs {
     /// 4/8/16 × occlusion × dampening: 72) and `gi off`.
     #[arg(long)]
     pub full: bool,
+    /// Run only work items k (configuration × tick, in the CSV's row order)
+    /// with k mod N = I, I in 0..N, and write their rows to
+    /// OUT/shard-I-of-N.csv for --merge.
+    #[arg(long, value_name = "I/N", value_parser = crate::cli::sweep_shard::parse_shard, conflicts_with = "merge")]
+    pub shard: Option<(u32, u32)>,
+    /// Join the shards in these folders (every shard-I-of-N.csv of one
+    /// sweep) into --out's sweep.csv, sweep.md and sweep.png: the bytes of
+    /// the unsharded run given the same measurements.
+    #[arg(long, value_name = "DIR", num_args = 1.., conflicts_with = "input")]
+    pub merge: Vec<PathBuf>,
 }
 
 /// The CPU specification's propagation time (`eyelight_lpv::Propagator`,
@@ -214,9 +225,9 @@ fn nudged(inputs: &FrameInputs) -> FrameInputs {
 }
 
 /// The scene and the frames (tick, inputs) the arguments name.
-fn frames(args: &SweepArgs) -> anyhow::Result<(Scene, Vec<(u64, FrameInputs)>)> {
-    if is_scenario(&args.input) {
-        let (scenario, scene) = crate::world::load(&args.input)?;
+fn frames(args: &SweepArgs, input: &Path) -> anyhow::Result<(Scene, Vec<(u64, FrameInputs)>)> {
+    if is_scenario(input) {
+        let (scenario, scene) = crate::world::load(input)?;
         let list = args.ticks.as_deref().unwrap_or("0");
         let mut out = Vec::new();
         for t in list.split(',') {
@@ -226,7 +237,7 @@ fn frames(args: &SweepArgs) -> anyhow::Result<(Scene, Vec<(u64, FrameInputs)>)> 
             let Some(inputs) = inputs_at(&scenario, &scene, tick) else {
                 bail!(
                     "{}: --ticks {tick} but the scenario has {} ticks (0..{})",
-                    args.input.display(),
+                    input.display(),
                     scenario.ticks(),
                     scenario.ticks()
                 );
@@ -235,13 +246,13 @@ fn frames(args: &SweepArgs) -> anyhow::Result<(Scene, Vec<(u64, FrameInputs)>)> 
         }
         Ok((scene, out))
     } else {
-        let loaded = load_gltf(&args.input, &LoadOptions::default())?;
+        let loaded = load_gltf(input, &LoadOptions::default())?;
         for w in &loaded.warnings {
-            eprintln!("warning: {}: {w}", args.input.display());
+            eprintln!("warning: {}: {w}", input.display());
         }
         let scene = loaded.scene;
         let Some(camera) = scene.cameras.first() else {
-            bail!("{}: the file has no camera", args.input.display());
+            bail!("{}: the file has no camera", input.display());
         };
         let inputs = FrameInputs {
             camera: camera.clone(),
@@ -280,14 +291,19 @@ fn csv(rows: &[Row], front: &[String]) -> String {
     s
 }
 
-pub fn run(args: &SweepArgs) -> anyhow::Result<ExitCode> {
-    if !is_scenario(&args.input) && args.ticks.is_some() {
-        return Ok(refuse(format_args!(
-            "{}: --ticks applies to a scenario (.ron), not to a glTF file (one frame)",
-            args.input.display()
-        )));
-    }
-    let configs = match (&args.configs, args.full) {
+/// Where the sweep's times come from: the wall clock, or (for tests of
+/// the sharding, which compare outputs byte for byte) a fixed function of
+/// the work item, `1 + item + repeat/4` ms per render and `10 + item` ms of
+/// CPU propagation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Clock {
+    Wall,
+    Fixed,
+}
+
+/// The configurations the arguments name.
+fn configs_of(args: &SweepArgs) -> anyhow::Result<Vec<Config>> {
+    Ok(match (&args.configs, args.full) {
         (Some(list), _) => {
             let mut v: Vec<Config> = Vec::new();
             for s in list.split(',') {
@@ -300,19 +316,121 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<ExitCode> {
         }
         (None, true) => full_configs(),
         (None, false) => default_configs(),
+    })
+}
+
+pub fn run(args: &SweepArgs) -> anyhow::Result<ExitCode> {
+    run_with(args, Clock::Wall)
+}
+
+/// [`run`] with the times from `clock`.
+pub fn run_with(args: &SweepArgs, clock: Clock) -> anyhow::Result<ExitCode> {
+    if !args.merge.is_empty() {
+        let (settings, adapter, rows) = crate::cli::sweep_shard::merge(&args.merge)?;
+        std::fs::create_dir_all(&args.out)
+            .with_context(|| format!("{}: cannot create the folder", args.out.display()))?;
+        println!(
+            "merged {} folder(s): {} rows",
+            args.merge.len(),
+            rows.len()
+        );
+        finish(&settings, &adapter, &rows, &args.out)?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    let Some(input) = &args.input else {
+        bail!("sweep: name a scene or scenario, or --merge the folders of its shards");
     };
-    let (scene, frames) = frames(args)?;
+    if !is_scenario(input) && args.ticks.is_some() {
+        return Ok(refuse(format_args!(
+            "{}: --ticks applies to a scenario (.ron), not to a glTF file (one frame)",
+            input.display()
+        )));
+    }
+    let configs = configs_of(args)?;
+    let (scene, frames) = frames(args, input)?;
     // The output folder before the references and the device: a bad one is
     // refused in a moment, not after the sweep.
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("{}: cannot create the folder", args.out.display()))?;
+    let (shard, shards) = args.shard.unwrap_or((0, 1));
+    let mut digest = crate::partial::Fnv::default();
+    for (_, f) in &frames {
+        digest.bytes(&crate::reference::scene_digest(&scene, f).to_le_bytes());
+    }
+    let settings = Settings {
+        input: input.display().to_string(),
+        size: args.size,
+        spp: args.spp,
+        jitter: args.jitter,
+        repeats: args.repeats,
+        configs: configs.iter().map(|c| c.name.clone()).collect(),
+        ticks: frames.iter().map(|f| f.0).collect(),
+        scene: format!("{:016x}", digest.0),
+    };
+    let t = frames.len();
+    let items: Vec<usize> = (0..configs.len() * t)
+        .filter(|k| k % shards as usize == shard as usize)
+        .collect();
+    let (adapter, rows) = run_items(args, input, &scene, &frames, &configs, &items, clock)?;
+    if args.shard.is_some() {
+        let path = args
+            .out
+            .join(crate::cli::sweep_shard::file_name(shard, shards));
+        let text = crate::cli::sweep_shard::encode(&settings, (shard, shards), &adapter, &rows);
+        eyelight_hdr::write_atomic(&path, text.as_bytes())?;
+        println!(
+            "shard {shard}/{shards}: {} of {} work items; wrote {} (eyelight sweep --merge)",
+            rows.len(),
+            configs.len() * t,
+            path.display()
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    let rows: Vec<Row> = rows.into_iter().map(|(_, r)| r).collect();
+    finish(&settings, &adapter, &rows, &args.out)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// What a sweep's outputs depend on besides its rows (and what its shards
+/// must agree on).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Settings {
+    /// The input as given.
+    pub input: String,
+    pub size: (u32, u32),
+    pub spp: u32,
+    pub jitter: bool,
+    pub repeats: u32,
+    /// The configurations' names, in order.
+    pub configs: Vec<String>,
+    pub ticks: Vec<u64>,
+    /// FNV-1a 64 of the frames' scene digests
+    /// ([`crate::reference::scene_digest`]), hex.
+    pub scene: String,
+}
+
+/// The rows of work items `items` (item `k`: configuration `k / T`, frame
+/// `k % T` of the `T` frames), each with its item, and the adapter.
+fn run_items(
+    args: &SweepArgs,
+    input: &Path,
+    scene: &Scene,
+    frames: &[(u64, FrameInputs)],
+    configs: &[Config],
+    items: &[usize],
+    clock: Clock,
+) -> anyhow::Result<(String, Vec<(usize, Row)>)> {
     let (w, h) = args.size;
-    // The references, once per frame.
-    let mut refs = Vec::new();
-    for (tick, inputs) in &frames {
+    let t = frames.len();
+    // The references of the frames the items need, once per frame.
+    let mut refs: Vec<Option<RefFrame>> = (0..t).map(|_| None).collect();
+    for (j, (tick, inputs)) in frames.iter().enumerate() {
+        if !items.iter().any(|k| k % t == j) {
+            continue;
+        }
         let t0 = Instant::now();
         let mut r = reference_of(
-            &scene,
+            scene,
             inputs,
             w,
             h,
@@ -323,7 +441,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<ExitCode> {
                 jitter: args.jitter,
             },
         )
-        .with_context(|| format!("{}", args.input.display()))?;
+        .with_context(|| format!("{}", input.display()))?;
         while r.samples() < args.spp {
             r.add_samples((args.spp - r.samples()).min(8));
         }
@@ -343,7 +461,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<ExitCode> {
         let sq: f64 = mean.iter().map(|p| luminance(p).powi(2)).sum();
         let mse_floor = if sq > 0.0 { var / sq } else { 0.0 };
         println!("  its noise's share of the HDR relative MSE: {mse_floor:.2e}");
-        refs.push(RefFrame {
+        refs[j] = Some(RefFrame {
             curve: curve_of(&mean),
             mean,
             indirect: r.indirect(),
@@ -352,7 +470,6 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<ExitCode> {
         });
     }
     let mut rows = Vec::new();
-    let mut summaries = Vec::new();
     let mut adapter = String::new();
     // Every configuration's finest cell is fitted to the scene as the first
     // frame's camera sees it (`crate::renderer::fit_to_scene`), as `eyelight
@@ -360,12 +477,20 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<ExitCode> {
     let start = frames
         .first()
         .map_or(glam::Vec3::ZERO, |(_, f)| f.camera.position);
-    for c in &configs {
-        let gi = crate::renderer::fit_to_scene(c.gi, &scene, start)?;
-        let mut gpu = GpuRenderer::with_gi(&scene, w, h, gi)
-            .with_context(|| format!("{}: configuration {}", args.input.display(), c.name))?;
+    for (ci, c) in configs.iter().enumerate() {
+        let mine: Vec<usize> = items.iter().copied().filter(|k| k / t == ci).collect();
+        if mine.is_empty() {
+            continue;
+        }
+        let gi = crate::renderer::fit_to_scene(c.gi, scene, start)?;
+        let mut gpu = GpuRenderer::with_gi(scene, w, h, gi)
+            .with_context(|| format!("{}: configuration {}", input.display(), c.name))?;
         adapter = gpu.adapter();
-        for ((tick, inputs), rf) in frames.iter().zip(&refs) {
+        for &k in &mine {
+            let (tick, inputs) = &frames[k % t];
+            let Some(rf) = refs[k % t].as_ref() else {
+                bail!("work item {k}: its reference was not rendered");
+            };
             // The renderer skips injection and propagation when a frame's
             // inputs equal the previous frame's; the timed renders alternate
             // between the frame and a copy nudged by one ulp so that each
@@ -385,7 +510,10 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<ExitCode> {
             for (i, t) in times.iter_mut().enumerate() {
                 let t0 = Instant::now();
                 let f = gpu.render(pick(i))?;
-                *t = t0.elapsed().as_secs_f64() * 1e3;
+                *t = match clock {
+                    Clock::Wall => t0.elapsed().as_secs_f64() * 1e3,
+                    Clock::Fixed => 1.0 + k as f64 + i as f64 * 0.25,
+                };
                 if f.report.lpv_skips != 0 {
                     bail!(
                         "configuration {}: the renderer skipped a timed frame's LPV passes",
@@ -400,37 +528,68 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<ExitCode> {
                 .unwrap_or_else(|| vec![[0.0; 3]; pixels.len()]);
             let (hdr_rel_mse, hdr_mean_rel) = errors(&pixels, &rf.mean);
             let (indirect_rel_mse, indirect_mean_rel) = errors(&indirect, &rf.indirect);
-            rows.push(Row {
-                config: c.name.clone(),
-                tick: *tick,
-                time_min_ms: times.iter().copied().fold(f64::INFINITY, f64::min),
-                time_ms: median(times),
-                cpu_propagate_ms: f64::NAN,
-                hdr_rel_mse,
-                hdr_mean_rel,
-                indirect_rel_mse,
-                indirect_mean_rel,
-                delta_e: delta_e(&pixels, &rf.mean, &rf.curve),
-                reference_rse: rf.rse,
-                reference_mse_floor: rf.mse_floor,
-            });
+            rows.push((
+                k,
+                Row {
+                    config: c.name.clone(),
+                    tick: *tick,
+                    time_min_ms: times.iter().copied().fold(f64::INFINITY, f64::min),
+                    time_ms: median(times),
+                    cpu_propagate_ms: f64::NAN,
+                    hdr_rel_mse,
+                    hdr_mean_rel,
+                    indirect_rel_mse,
+                    indirect_mean_rel,
+                    delta_e: delta_e(&pixels, &rf.mean, &rf.curve),
+                    reference_rse: rf.rse,
+                    reference_mse_floor: rf.mse_floor,
+                },
+            ));
         }
     }
     // The CPU specification's times after every GPU render, so that its
     // threads do not compete with lavapipe's.
-    for (k, c) in configs.iter().enumerate() {
-        let mine = &mut rows[k * frames.len()..(k + 1) * frames.len()];
-        if let Some(gi) = &c.gi {
-            for (row, (_, inputs)) in mine.iter_mut().zip(&frames) {
-                row.cpu_propagate_ms =
-                    cpu_propagation_ms(gi, inputs.camera.position, args.repeats)?;
-            }
+    for (k, row) in rows.iter_mut() {
+        if let Some(gi) = &configs[*k / t].gi {
+            row.cpu_propagate_ms = match clock {
+                Clock::Wall => {
+                    cpu_propagation_ms(gi, frames[*k % t].1.camera.position, args.repeats)?
+                }
+                Clock::Fixed => 10.0 + *k as f64,
+            };
         }
-        let mine = &*mine;
+    }
+    Ok((adapter, rows))
+}
+
+/// Write sweep.csv, sweep.png and sweep.md into `out` from the rows of
+/// every work item in order (configuration-major): one function of its
+/// inputs, so a merge of shards writes what one process writes.
+pub fn finish(
+    settings: &Settings,
+    adapter: &str,
+    rows: &[Row],
+    out: &Path,
+) -> anyhow::Result<()> {
+    let t = settings.ticks.len().max(1);
+    if rows.len() != settings.configs.len() * settings.ticks.len() {
+        bail!(
+            "{} rows for {} configurations × {} ticks",
+            rows.len(),
+            settings.configs.len(),
+            settings.ticks.len()
+        );
+    }
+    // Each frame's reference noise, from the first configuration's rows.
+    let rses: Vec<f64> = rows.iter().take(t).map(|r| r.reference_rse).collect();
+    let floors: Vec<f64> = rows.iter().take(t).map(|r| r.reference_mse_floor).collect();
+    let mut summaries = Vec::new();
+    for (ci, name) in settings.configs.iter().enumerate() {
+        let mine = &rows[ci * t..(ci + 1) * t];
         let n = mine.len().max(1) as f64;
         let mean = |f: fn(&Row) -> f64| mine.iter().map(f).sum::<f64>() / n;
         let s = Summary {
-            config: c.name.clone(),
+            config: name.clone(),
             time_ms: mean(|r| r.time_ms),
             time_min_ms: mean(|r| r.time_min_ms),
             cpu_propagate_ms: mean(|r| r.cpu_propagate_ms),
@@ -467,12 +626,18 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<ExitCode> {
         .iter()
         .map(|&i| summaries[i].config.clone())
         .collect();
-    let csv_path = args.out.join("sweep.csv");
-    eyelight_hdr::write_atomic(&csv_path, csv(&rows, &front).as_bytes())?;
-    let png_path = args.out.join("sweep.png");
-    write_plot(&png_path, &args.input, &summaries, &front_idx, &refs)?;
-    let md_path = args.out.join("sweep.md");
-    let md = markdown(args, &frames, &refs, &summaries, &front_idx, &adapter);
+    let csv_path = out.join("sweep.csv");
+    eyelight_hdr::write_atomic(&csv_path, csv(rows, &front).as_bytes())?;
+    let png_path = out.join("sweep.png");
+    write_plot(
+        &png_path,
+        Path::new(&settings.input),
+        &summaries,
+        &front_idx,
+        &floors,
+    )?;
+    let md_path = out.join("sweep.md");
+    let md = markdown(settings, &rses, &floors, &summaries, &front_idx, adapter);
     eyelight_hdr::write_atomic(&md_path, md.as_bytes())?;
     println!(
         "front: {}; wrote {}, {}, {}",
@@ -481,7 +646,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<ExitCode> {
         png_path.display(),
         md_path.display()
     );
-    Ok(ExitCode::SUCCESS)
+    Ok(())
 }
 
 /// A frame's reference: its mean and indirect term (cd/m²), the tone curve
@@ -495,14 +660,12 @@ struct RefFrame {
     mse_floor: f64,
 }
 
-type Refs = [RefFrame];
-
 fn write_plot(
     path: &Path,
     input: &Path,
     summaries: &[Summary],
     front: &[usize],
-    refs: &Refs,
+    floors: &[f64],
 ) -> anyhow::Result<()> {
     // log10 of both axes (the times and errors span decades).
     let lg = |v: f64| v.max(1e-12).log10();
@@ -528,7 +691,7 @@ fn write_plot(
     }
     let pad = (0.05 * (x1 - x0)).max(0.05);
     // The reference's own noise's share of the relative MSE.
-    let floor = refs.iter().map(|r| r.mse_floor).sum::<f64>() / refs.len().max(1) as f64;
+    let floor = floors.iter().sum::<f64>() / floors.len().max(1) as f64;
     let plot = Plot {
         width: 800,
         height: 500,
@@ -578,30 +741,27 @@ fn write_plot(
 }
 
 fn markdown(
-    args: &SweepArgs,
-    frames: &[(u64, FrameInputs)],
-    refs: &Refs,
+    settings: &Settings,
+    rses: &[f64],
+    floors: &[f64],
     summaries: &[Summary],
     front: &[usize],
     adapter: &str,
 ) -> String {
-    let ticks: Vec<String> = frames.iter().map(|f| f.0.to_string()).collect();
-    let rse: Vec<String> = refs.iter().map(|r| format!("{:.2e}", r.rse)).collect();
-    let floor: Vec<String> = refs
-        .iter()
-        .map(|r| format!("{:.2e}", r.mse_floor))
-        .collect();
+    let ticks: Vec<String> = settings.ticks.iter().map(|t| t.to_string()).collect();
+    let rse: Vec<String> = rses.iter().map(|r| format!("{r:.2e}")).collect();
+    let floor: Vec<String> = floors.iter().map(|r| format!("{r:.2e}")).collect();
     let mut s = format!(
         "Pareto front of `eyelight sweep {}` ({}×{}, tick(s) {}; reference {} spp, one bounce, \
          its relative standard error {}, its noise's share of the HDR relative MSE {}; adapter {adapter}). \
          Means over the ticks; the front is on the minimum time and the HDR relative MSE.\n\n\
          | configuration | ms/frame, min | ms/frame, median | CPU propagation, ms | HDR rel. MSE | HDR mean rel. err. | indirect rel. MSE | indirect mean rel. err. | mean ΔE*ab (CIE76) |\n\
          |---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
-        args.input.display(),
-        args.size.0,
-        args.size.1,
+        settings.input,
+        settings.size.0,
+        settings.size.1,
         ticks.join(", "),
-        args.spp,
+        settings.spp,
         rse.join(", "),
         floor.join(", ")
     );

@@ -13,6 +13,7 @@
 //!   its split into direct and indirect terms;
 //! - [`render`]: progressive per-pixel accumulation with the variance of
 //!   each pixel's mean, bit-identical for any thread count;
+//! - [`accum`]: the exact fixed-point sums, which add in any order;
 //! - [`eye`]: illuminant estimates for white balance: the irradiance at
 //!   the eye (eye-centred) and the mean of a view with neutral materials;
 //! - [`light`]: the photometric illuminance of a punctual light.
@@ -21,6 +22,7 @@
 //! IEEE operations), so a render's bits do not depend on the platform's
 //! maths library.
 
+pub mod accum;
 pub mod bvh;
 pub mod eye;
 pub mod geometry;
@@ -29,6 +31,7 @@ pub mod render;
 pub mod rng;
 pub mod trace;
 
+pub use accum::{Accumulation, AccumulationError};
 pub use eye::{eye_irradiance, neutral_view_estimate, EyeIrradiance, NeutralView};
 pub use render::{Noise, Options, Reference, ReferenceError, MAX_PIXELS};
 pub use trace::{Bounces, Emitters};

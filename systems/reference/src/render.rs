@@ -1,16 +1,19 @@
 //! Progressive rendering of one frame: samples are added in passes, each
-//! pixel keeps f64 sums of its samples and of their squares, so the mean
-//! and the variance of the mean are known at any time.
+//! pixel keeps exact sums of its samples and of their squares
+//! ([`crate::accum`]), so the mean and the variance of the mean are known
+//! at any time.
 //!
 //! Sample s of pixel p is drawn from its own random stream
-//! ([`Rng::for_sample`]) and each pixel's sums are accumulated in sample
-//! order by one thread, so a render is bit-identical for any thread count
-//! and for any split of the samples into passes.
+//! ([`Rng::for_sample`]) and the sums are integers, so a render is
+//! bit-identical for any thread count, any split of the samples into
+//! passes, and any split of the sample range over processes whose
+//! accumulations are added afterwards.
 
 use eyelight_scene::{Camera, Light, Scene};
 use glam::Vec3;
 use rayon::prelude::*;
 
+use crate::accum::Accumulation;
 use crate::rng::Rng;
 use crate::trace::{Bounces, Emitters, Tracer};
 
@@ -62,15 +65,6 @@ pub enum ReferenceError {
     EyeSamples(u32),
     #[error("eye at {0:?} looking along {1:?}: the position must be finite and the direction finite and non-zero")]
     EyeRay([f32; 3], [f32; 3]),
-}
-
-/// Per-pixel sums: total radiance and its square, indirect and its square.
-#[derive(Clone, Copy, Debug, Default)]
-struct Sums {
-    total: [f64; 3],
-    total2: [f64; 3],
-    indirect: [f64; 3],
-    indirect2: [f64; 3],
 }
 
 /// The pinhole camera of a scene camera: rays through the image plane at
@@ -127,8 +121,7 @@ pub struct Reference {
     width: u32,
     height: u32,
     options: Options,
-    samples: u32,
-    sums: Vec<Sums>,
+    acc: Accumulation,
 }
 
 impl Reference {
@@ -164,8 +157,7 @@ impl Reference {
             width,
             height,
             options,
-            samples: 0,
-            sums: vec![Sums::default(); width as usize * height as usize],
+            acc: Accumulation::new(width, height, 0),
         })
     }
 
@@ -179,15 +171,28 @@ impl Reference {
 
     /// Samples per pixel taken so far.
     pub fn samples(&self) -> u32 {
-        self.samples
+        self.acc.samples()
+    }
+
+    /// Drop every sample taken and continue from sample `first`: the
+    /// samples `first..` of the one sequence, for a render split over
+    /// several processes ([`Accumulation::absorb`] joins them).
+    pub fn start_at(&mut self, first: u32) {
+        self.acc = Accumulation::new(self.width, self.height, first);
+    }
+
+    /// The exact sums of the samples taken.
+    pub fn accumulation(&self) -> &Accumulation {
+        &self.acc
     }
 
     /// Take `spp` more samples in every pixel (rows in parallel).
     pub fn add_samples(&mut self, spp: u32) {
         let (w, h) = (self.width as usize, self.height as usize);
-        let first = self.samples as u64;
+        let first = self.acc.end() as u64;
         let (tracer, eye, o) = (&self.tracer, self.eye, self.options);
-        self.sums
+        self.acc
+            .sums_mut()
             .par_chunks_mut(w)
             .enumerate()
             .for_each(|(y, row)| {
@@ -202,96 +207,48 @@ impl Reference {
                         };
                         let dir = eye.direction(x as f32 + jx, y as f32 + jy, w as u32, h as u32);
                         let (t, i) = tracer.radiance(eye.origin, dir, &mut rng);
-                        for c in 0..3 {
-                            let (t, i) = (t[c] as f64, i[c] as f64);
-                            s.total[c] += t;
-                            s.total2[c] += t * t;
-                            s.indirect[c] += i;
-                            s.indirect2[c] += i * i;
-                        }
+                        s.add_sample(t.to_array(), i.to_array());
                     }
                 }
             });
-        self.samples += spp;
-    }
-
-    fn per_pixel(&self, f: impl Fn(&Sums, f64) -> [f64; 3] + Sync) -> Vec<[f32; 3]> {
-        let n = self.samples.max(1) as f64;
-        self.sums
-            .iter()
-            .map(|s| f(s, n).map(|v| v as f32))
-            .collect()
+        self.acc.counted(spp);
     }
 
     /// The mean radiance per pixel, cd/m² (linear Rec.709), row-major, top
     /// row first.
     pub fn mean(&self) -> Vec<[f32; 3]> {
-        self.per_pixel(|s, n| s.total.map(|v| v / n))
+        self.acc.mean()
     }
 
     /// The indirect term alone (see [`crate::trace`]).
     pub fn indirect(&self) -> Vec<[f32; 3]> {
-        self.per_pixel(|s, n| s.indirect.map(|v| v / n))
+        self.acc.indirect()
     }
 
     /// The direct term (light reflected off at most one surface; see
     /// [`crate::trace`]): total minus indirect, per sample.
     pub fn direct(&self) -> Vec<[f32; 3]> {
-        self.per_pixel(|s, n| [0, 1, 2].map(|c| (s.total[c] - s.indirect[c]) / n))
+        self.acc.direct()
     }
 
     /// The variance of each pixel's mean, (cd/m²)²: the unbiased sample
     /// variance over the samples, divided by their number (0 with fewer
     /// than two samples).
     pub fn variance(&self) -> Vec<[f32; 3]> {
-        self.per_pixel(|s, n| variance_of_mean(&s.total, &s.total2, n))
+        self.acc.variance()
     }
 
     /// The variance of each pixel's indirect mean.
     pub fn indirect_variance(&self) -> Vec<[f32; 3]> {
-        self.per_pixel(|s, n| variance_of_mean(&s.indirect, &s.indirect2, n))
+        self.acc.indirect_variance()
     }
 
     /// The frame's own noise: the relative standard error of the frame's
     /// mean luminance (Rec.709 Y), and the median over lit pixels of each
     /// pixel's relative standard error.
     pub fn noise(&self) -> Noise {
-        let n = self.samples.max(1) as f64;
-        let lum = |v: [f64; 3]| 0.2126390059 * v[0] + 0.7151686788 * v[1] + 0.0721923154 * v[2];
-        let mut mean = 0.0;
-        let mut var = 0.0;
-        let mut rel: Vec<f64> = Vec::new();
-        for s in &self.sums {
-            let m = lum(s.total.map(|v| v / n));
-            // Var(Y) ≤ (Σ w_c σ_c)² (channels may correlate): the bound.
-            let sd: f64 = {
-                let v = variance_of_mean(&s.total, &s.total2, n);
-                0.2126390059 * v[0].sqrt() + 0.7151686788 * v[1].sqrt() + 0.0721923154 * v[2].sqrt()
-            };
-            mean += m;
-            var += sd * sd;
-            if m > 0.0 {
-                rel.push(sd / m);
-            }
-        }
-        let pixels = self.sums.len() as f64;
-        rel.sort_by(f64::total_cmp);
-        Noise {
-            frame_relative_error: if mean > 0.0 { var.sqrt() / mean } else { 0.0 },
-            median_pixel_relative_error: rel.get(rel.len() / 2).copied().unwrap_or(0.0),
-            mean_luminance: mean / pixels,
-        }
+        self.acc.noise()
     }
-}
-
-fn variance_of_mean(sum: &[f64; 3], sum2: &[f64; 3], n: f64) -> [f64; 3] {
-    [0, 1, 2].map(|c| {
-        if n < 2.0 {
-            return 0.0;
-        }
-        let m = sum[c] / n;
-        ((sum2[c] - n * m * m) / (n - 1.0)).max(0.0) / n
-    })
 }
 
 /// A render's own noise (see [`Reference::noise`]).

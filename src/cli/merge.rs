@@ -1,0 +1,142 @@
+//! `eyelight merge OUT.exr PART... [--indirect FILE] [--variance FILE]`:
+//! joins partial reference renders (`eyelight reference … --samples A..B`)
+//! into the frame one run of all the samples gives, byte for byte: each
+//! part holds exact integer sums ([`eyelight_reference::accum`]), which add
+//! in any order. The parts, in any order, must be of one frame (scene
+//! digest, frame, size, bounces, emitters, seed, jitter, spp, eyelight
+//! version) and cover `0..spp` without a gap or an overlap.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::bail;
+use clap::Args;
+
+use crate::cli::reference::write;
+use crate::partial::{read, Header};
+use eyelight_reference::Accumulation;
+
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The output: .exr (linear Rec.709, cd/m²) or .hdr.
+    pub out: PathBuf,
+    /// The partial renders, in any order.
+    #[arg(required = true, num_args = 1..)]
+    pub parts: Vec<PathBuf>,
+    /// Also write the indirect term alone here.
+    #[arg(long, value_name = "FILE")]
+    pub indirect: Option<PathBuf>,
+    /// Also write the variance of each pixel's mean, (cd/m²)², here.
+    #[arg(long, value_name = "FILE")]
+    pub variance: Option<PathBuf>,
+}
+
+/// The parts at `paths` joined, with the first part's header (its range
+/// widened to the whole). Refused, in one line, when a part cannot be read,
+/// is of another frame, overlaps another, or the parts leave a gap.
+pub fn merge_parts(paths: &[PathBuf]) -> anyhow::Result<(Header, Accumulation)> {
+    let mut parts = Vec::with_capacity(paths.len());
+    for p in paths {
+        let (h, acc) = read(p)?;
+        parts.push((p, h, acc));
+    }
+    let Some((p0, h0, _)) = parts.first() else {
+        bail!("no partial render to merge");
+    };
+    let (p0, h0) = ((*p0).clone(), h0.clone());
+    for (p, h, _) in &parts[1..] {
+        if let Some((what, mine, theirs)) = h0.difference(h) {
+            bail!(
+                "{}: another render than {}: its {what} is {theirs}, not {mine}",
+                p.display(),
+                p0.display()
+            );
+        }
+    }
+    parts.sort_by_key(|(_, h, _)| (h.first, h.end));
+    let mut next = 0;
+    for (i, (p, h, _)) in parts.iter().enumerate() {
+        if h.first < next {
+            let (q, g, _) = &parts[i - 1];
+            bail!(
+                "{}: samples {}..{} overlap {}'s {}..{}",
+                p.display(),
+                h.first,
+                h.end,
+                q.display(),
+                g.first,
+                g.end
+            );
+        }
+        if h.first > next {
+            bail!(
+                "samples {next}..{} of {} are missing: no part holds them (the parts start at {})",
+                h.first,
+                h0.spp,
+                p.display()
+            );
+        }
+        next = h.end;
+    }
+    if next < h0.spp {
+        bail!(
+            "samples {next}..{} of {} are missing: no part holds them",
+            h0.spp,
+            h0.spp
+        );
+    }
+    let mut parts = parts.into_iter();
+    let Some((_, _, mut acc)) = parts.next() else {
+        bail!("no partial render to merge");
+    };
+    for (p, _, a) in parts {
+        acc.absorb(&a)
+            .map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
+    }
+    let header = Header {
+        first: 0,
+        end: h0.spp,
+        ..h0
+    };
+    Ok((header, acc))
+}
+
+pub fn run(args: &MergeArgs) -> anyhow::Result<ExitCode> {
+    // Every output's folder before the parts are read.
+    for out in [
+        Some(&args.out),
+        args.indirect.as_ref(),
+        args.variance.as_ref(),
+    ]
+    .into_iter()
+    .flatten()
+    {
+        eyelight_hdr::check_output(out)?;
+    }
+    let (h, acc) = merge_parts(&args.parts)?;
+    let (w, hgt) = (acc.width(), acc.height());
+    write(&args.out, w, hgt, acc.mean())?;
+    let mut outputs = vec![args.out.display().to_string()];
+    if let Some(p) = &args.indirect {
+        write(p, w, hgt, acc.indirect())?;
+        outputs.push(p.display().to_string());
+    }
+    if let Some(p) = &args.variance {
+        write(p, w, hgt, acc.variance())?;
+        outputs.push(p.display().to_string());
+    }
+    let noise = acc.noise();
+    println!(
+        "{}: {w}×{hgt}, {}, {} spp from {} part(s); mean {:.4} cd/m², its relative standard error {:.2e}, \
+         median pixel relative standard error {:.3}; wrote {}",
+        h.input,
+        h.frame,
+        acc.samples(),
+        args.parts.len(),
+        noise.mean_luminance,
+        noise.frame_relative_error,
+        noise.median_pixel_relative_error,
+        outputs.join(", ")
+    );
+    Ok(ExitCode::SUCCESS)
+}
