@@ -182,10 +182,20 @@ pub fn encode(header: &Header, acc: &Accumulation) -> Vec<u8> {
 /// Read the part at `path`: its header and its sums. Every problem is one
 /// error naming the file.
 pub fn read(path: &Path) -> anyhow::Result<(Header, Accumulation)> {
-    read_inner(path).with_context(|| path.display().to_string())
+    read_inner(path, true)
+        .map(|(h, a)| (h, a.unwrap_or_else(|| Accumulation::new(1, 1, 0))))
+        .with_context(|| path.display().to_string())
 }
 
-fn read_inner(path: &Path) -> anyhow::Result<(Header, Accumulation)> {
+/// Read only the header of the part at `path` (and check the file's
+/// length against it): what a merge checks before it reads any sums.
+pub fn read_header(path: &Path) -> anyhow::Result<Header> {
+    read_inner(path, false)
+        .map(|(h, _)| h)
+        .with_context(|| path.display().to_string())
+}
+
+fn read_inner(path: &Path, sums: bool) -> anyhow::Result<(Header, Option<Accumulation>)> {
     let mut file = std::fs::File::open(path)?;
     let len = file.metadata()?.len();
     let mut head = [0u8; 16];
@@ -242,6 +252,9 @@ fn read_inner(path: &Path) -> anyhow::Result<(Header, Accumulation)> {
             header.height
         );
     }
+    if !sums {
+        return Ok((header, None));
+    }
     let mut body = vec![0u8; (pixels * PIXEL_BYTES + 8) as usize];
     file.read_exact(&mut body)?;
     let (sums, tail) = body.split_at(body.len() - 8);
@@ -263,7 +276,7 @@ fn read_inner(path: &Path) -> anyhow::Result<(Header, Accumulation)> {
         header.end - header.first,
         &limbs,
     )?;
-    Ok((header, acc))
+    Ok((header, Some(acc)))
 }
 
 /// Parse `A..B` (a range of sample indices, A < B).

@@ -13,7 +13,7 @@ use anyhow::bail;
 use clap::Args;
 
 use crate::cli::reference::write;
-use crate::partial::{read, Header};
+use crate::partial::{read, read_header, Header};
 use eyelight_reference::Accumulation;
 
 #[derive(Debug, Args)]
@@ -35,16 +35,17 @@ pub struct MergeArgs {
 /// widened to the whole). Refused, in one line, when a part cannot be read,
 /// is of another frame, overlaps another, or the parts leave a gap.
 pub fn merge_parts(paths: &[PathBuf]) -> anyhow::Result<(Header, Accumulation)> {
+    // Every header (and file length) first; the sums, one part at a time,
+    // once the parts are known to fit together.
     let mut parts = Vec::with_capacity(paths.len());
     for p in paths {
-        let (h, acc) = read(p)?;
-        parts.push((p, h, acc));
+        parts.push((p, read_header(p)?));
     }
-    let Some((p0, h0, _)) = parts.first() else {
+    let Some((p0, h0)) = parts.first() else {
         bail!("no partial render to merge");
     };
     let (p0, h0) = ((*p0).clone(), h0.clone());
-    for (p, h, _) in &parts[1..] {
+    for (p, h) in &parts[1..] {
         if let Some((what, mine, theirs)) = h0.difference(h) {
             bail!(
                 "{}: another render than {}: its {what} is {theirs}, not {mine}",
@@ -53,11 +54,11 @@ pub fn merge_parts(paths: &[PathBuf]) -> anyhow::Result<(Header, Accumulation)> 
             );
         }
     }
-    parts.sort_by_key(|(_, h, _)| (h.first, h.end));
+    parts.sort_by_key(|(_, h)| (h.first, h.end));
     let mut next = 0;
-    for (i, (p, h, _)) in parts.iter().enumerate() {
+    for (i, (p, h)) in parts.iter().enumerate() {
         if h.first < next {
-            let (q, g, _) = &parts[i - 1];
+            let (q, g) = &parts[i - 1];
             bail!(
                 "{}: samples {}..{} overlap {}'s {}..{}",
                 p.display(),
@@ -85,14 +86,22 @@ pub fn merge_parts(paths: &[PathBuf]) -> anyhow::Result<(Header, Accumulation)> 
             h0.spp
         );
     }
-    let mut parts = parts.into_iter();
-    let Some((_, _, mut acc)) = parts.next() else {
+    let mut acc: Option<Accumulation> = None;
+    for (p, h) in parts {
+        let (again, a) = read(p)?;
+        if again != h {
+            bail!("{}: changed while being merged", p.display());
+        }
+        match &mut acc {
+            None => acc = Some(a),
+            Some(acc) => acc
+                .absorb(&a)
+                .map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?,
+        }
+    }
+    let Some(acc) = acc else {
         bail!("no partial render to merge");
     };
-    for (p, _, a) in parts {
-        acc.absorb(&a)
-            .map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
-    }
     let header = Header {
         first: 0,
         end: h0.spp,

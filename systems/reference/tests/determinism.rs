@@ -1,5 +1,6 @@
 //! Contract: a reference render is bit-identical for any thread count and
-//! any split of its samples into passes, and the BVH finds exactly the hits
+//! any split of its samples into passes, and for any split of its sample
+//! range into renders whose exact sums are joined afterwards; and the BVH finds exactly the hits
 //! a brute-force loop over every triangle finds.
 
 mod common;
@@ -110,4 +111,46 @@ fn the_bvh_finds_the_hits_brute_force_finds() {
         }
     }
     assert!(hits > 300, "only {hits} rays hit something");
+}
+
+#[test]
+fn sample_ranges_rendered_apart_and_absorbed_are_the_bits_of_one_run() {
+    let scene = cornell();
+    let new = || {
+        Reference::new(
+            &scene,
+            &scene.lights,
+            &scene.cameras[0],
+            20,
+            14,
+            Options {
+                bounces: Bounces::Full,
+                ..Options::default()
+            },
+        )
+        .unwrap()
+    };
+    let mut one = new();
+    one.add_samples(7);
+    let part = |first: u32, n: u32| {
+        let mut r = new();
+        r.start_at(first);
+        r.add_samples(n);
+        r.accumulation().clone()
+    };
+    // Joined out of order: 4..7, then 0..1 before it, then 1..4 between.
+    let mut acc = part(4, 3);
+    acc.absorb(&part(0, 1)).unwrap_err();
+    let mut acc2 = part(1, 3);
+    acc2.absorb(&acc).unwrap();
+    acc2.absorb(&part(0, 1)).unwrap();
+    assert_eq!((acc2.first(), acc2.samples()), (0, 7));
+    assert_eq!(bits(&acc2.mean()), bits(&one.mean()));
+    assert_eq!(bits(&acc2.variance()), bits(&one.variance()));
+    assert_eq!(bits(&acc2.indirect()), bits(&one.indirect()));
+    // The parts alone are other frames (the test can fail).
+    assert_ne!(bits(&part(0, 1).mean()), bits(&one.mean()));
+    // An overlap is refused.
+    let mut a = part(0, 4);
+    assert!(a.absorb(&part(2, 4)).is_err());
 }
