@@ -129,6 +129,11 @@ const NOT_APPLICABLE: &[(&str, Kind, &str)] = &[
         "reads only its own files (--check)",
     ),
     ("scenes", Kind::OutMissingFolder, "creates its --out folder"),
+    (
+        "merge",
+        Kind::BadValue,
+        "takes only paths (parts of another render: tests/shards.rs)",
+    ),
 ];
 
 /// One bad invocation and what its error line must show.
@@ -153,6 +158,8 @@ struct Fixtures {
     plain: PathBuf,
     gltf: PathBuf,
     ron: PathBuf,
+    /// A valid partial reference render (`eyelight merge` input).
+    part: PathBuf,
 }
 
 fn scratch() -> PathBuf {
@@ -179,14 +186,48 @@ impl Fixtures {
         eyelight_hdr::write_image(&exr, &img, eyelight_hdr::WriteOptions::default()).unwrap();
         let plain = dir.join("plain.txt");
         std::fs::write(&plain, "a note, not an image\n").unwrap();
+        let gltf = root.join("assets/scenes/cornell.gltf");
+        let part = dir.join("small.part");
+        {
+            let scene = eyelight_scene::load_gltf(&gltf, &Default::default())
+                .unwrap()
+                .scene;
+            let mut r = eyelight_reference::Reference::new(
+                &scene,
+                &scene.lights,
+                &scene.cameras[0],
+                8,
+                8,
+                Default::default(),
+            )
+            .unwrap();
+            r.add_samples(1);
+            let header = eyelight::partial::Header {
+                eyelight: env!("CARGO_PKG_VERSION").into(),
+                input: s(&gltf),
+                frame: "camera 0".into(),
+                width: 8,
+                height: 8,
+                bounces: "one".into(),
+                emitters: "standins".into(),
+                seed: 1,
+                jitter: true,
+                spp: 1,
+                first: 0,
+                end: 1,
+                scene: "0".into(),
+            };
+            std::fs::write(&part, eyelight::partial::encode(&header, r.accumulation())).unwrap();
+        }
         let f = Fixtures {
-            gltf: root.join("assets/scenes/cornell.gltf"),
+            gltf,
             ron: root.join("assets/scenarios/cornell.ron"),
             dir,
             exr,
             plain,
+            part,
         };
-        for ext in ["exr", "gltf", "ron"] {
+        for ext in ["exr", "gltf", "ron", "part"] {
             std::fs::create_dir_all(f.dir.join(format!("folder.{ext}"))).unwrap();
             std::fs::write(f.dir.join(format!("empty.{ext}")), b"").unwrap();
         }
@@ -199,7 +240,12 @@ impl Fixtures {
             std::fs::copy(&p, stale.join(p.file_name().unwrap())).unwrap();
         }
         std::fs::write(stale.join("cornell.gltf"), b"").unwrap();
-        for (from, ext) in [(&f.exr, "exr"), (&f.gltf, "gltf"), (&f.ron, "ron")] {
+        for (from, ext) in [
+            (&f.exr, "exr"),
+            (&f.gltf, "gltf"),
+            (&f.ron, "ron"),
+            (&f.part, "part"),
+        ] {
             let bytes = std::fs::read(from).unwrap();
             std::fs::write(
                 f.dir.join(format!("truncated.{ext}")),
@@ -692,6 +738,35 @@ fn catalogue_rows(f: &Fixtures) -> Vec<Row> {
         vec![o],
     );
 
+    let o = out_exr("reference-samples");
+    bad_value(
+        &mut rows,
+        "reference",
+        v(&["reference", &gltf, &s(&o), "--samples", "9..3"]),
+        &["--samples", "'9..3'"],
+        "is not a sample range",
+        vec![o],
+    );
+
+    // merge OUT PART
+    let part = s(&f.part);
+    let not_part = "not an eyelight partial render";
+    input_rows(
+        &mut rows,
+        f,
+        "merge",
+        "part",
+        |t, p| v(&["merge", &s(&out_exr(t)), &s(p)]),
+        &f.exr,
+        not_part,
+        not_part,
+        "truncated or damaged",
+        |t| vec![out_exr(t)],
+    );
+    output_rows(&mut rows, f, "merge", Some("exr"), |o| {
+        v(&["merge", &s(o), &part])
+    });
+
     // sweep SCENARIO --out DIR (fails before the references and the device)
     let sweep = |input: &str, o: &Path| v(&["sweep", input, "--out", &s(o), "--spp", "1"]);
     input_rows(
@@ -716,6 +791,17 @@ fn catalogue_rows(f: &Fixtures) -> Vec<Row> {
         args,
         &["--configs", "'nonsense'"],
         "is not a configuration",
+        vec![o],
+    );
+    let o = out_dir("sweep-shard");
+    let mut args = sweep(&ron, &o);
+    args.extend(v(&["--shard", "4/4"]));
+    bad_value(
+        &mut rows,
+        "sweep",
+        args,
+        &["--shard", "'4/4'"],
+        "is not a shard",
         vec![o],
     );
 

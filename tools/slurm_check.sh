@@ -24,8 +24,8 @@ ROOT=$(pwd)
 EYELIGHT=$(realpath "${EYELIGHT:-target/debug/eyelight}")
 N=${N:-4}
 SCENE=${SCENE:-assets/scenes/cornell.gltf}
-SIZE=${SIZE:-96x64}
-SPP=${SPP:-64}
+SIZE=${SIZE:-160x120}
+SPP=${SPP:-256}
 WORK=${WORK:-/tmp/eyelight-slurm-check}
 [ -x "$EYELIGHT" ] || { echo "no eyelight binary at $EYELIGHT (cargo build --locked --profile test --bin eyelight)" >&2; exit 1; }
 
