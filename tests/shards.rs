@@ -4,7 +4,9 @@
 //!   `eyelight merge` in any order, give the very bytes of the frame, its
 //!   indirect term and its variance that one `eyelight reference` run of all
 //!   the samples writes; a gap, an overlap or a part of another render
-//!   (another seed) is refused in one line and nothing is written.
+//!   (another seed) is refused in one line and nothing is written; a tree
+//!   of merges (`merge --partial` of two parts, then the whole) gives the
+//!   same bytes.
 //! - `eyelight sweep … --shard I/N` shards of a scenario sweep (2
 //!   configurations × 2 ticks over 3 shards, so a shard holds items of
 //!   several configurations and ticks and one shard none of one of them),
@@ -83,7 +85,17 @@ fn reference_parts_in_any_order_merge_to_the_bytes_of_one_run() {
         "--variance",
         s(&mvar),
     ]));
-    for (a, b) in [(&full, &m), (&ind, &mind), (&var, &mvar)] {
+    // A tree of merges: 2..5 and 0..2 into one part, then with 5..8.
+    let (p05m, tree) = (t("p05m.part"), t("tree.exr"));
+    ok(&common::eyelight(&[
+        "merge",
+        "--partial",
+        s(&p05m),
+        s(&p25),
+        s(&p02),
+    ]));
+    ok(&common::eyelight(&["merge", s(&tree), s(&p58), s(&p05m)]));
+    for (a, b) in [(&full, &m), (&ind, &mind), (&var, &mvar), (&full, &tree)] {
         let (x, y) = (std::fs::read(a).unwrap(), std::fs::read(b).unwrap());
         assert!(x == y, "{} and {} differ", a.display(), b.display());
     }

@@ -1,10 +1,13 @@
-//! `eyelight merge OUT.exr PART... [--indirect FILE] [--variance FILE]`:
+//! `eyelight merge OUT.exr PART... [--indirect FILE] [--variance FILE]`
+//! (or `eyelight merge --partial OUT.part PART...`):
 //! joins partial reference renders (`eyelight reference … --samples A..B`)
 //! into the frame one run of all the samples gives, byte for byte: each
 //! part holds exact integer sums ([`eyelight_reference::accum`]), which add
 //! in any order. The parts, in any order, must be of one frame (scene
 //! digest, frame, size, bounces, emitters, seed, jitter, spp, eyelight
-//! version) and cover `0..spp` without a gap or an overlap.
+//! version) and cover `0..spp` without a gap or an overlap; with
+//! `--partial`, any contiguous range, written as one partial render (a step
+//! of a tree of merges: 64 parts as 8 merges of 8, then one of 8).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -29,12 +32,17 @@ pub struct MergeArgs {
     /// Also write the variance of each pixel's mean, (cd/m²)², here.
     #[arg(long, value_name = "FILE")]
     pub variance: Option<PathBuf>,
+    /// Write OUT as a partial render of the samples the parts hold (a
+    /// contiguous range, not necessarily all): one step of a tree of merges.
+    #[arg(long, conflicts_with_all = ["indirect", "variance"])]
+    pub partial: bool,
 }
 
 /// The parts at `paths` joined, with the first part's header (its range
-/// widened to the whole). Refused, in one line, when a part cannot be read,
-/// is of another frame, overlaps another, or the parts leave a gap.
-pub fn merge_parts(paths: &[PathBuf]) -> anyhow::Result<(Header, Accumulation)> {
+/// widened to the parts'). Refused, in one line, when a part cannot be read,
+/// is of another frame, overlaps another, or the parts leave a gap — within
+/// `0..spp` when `whole`, else between their first and last sample.
+pub fn merge_parts(paths: &[PathBuf], whole: bool) -> anyhow::Result<(Header, Accumulation)> {
     // Every header (and file length) first; the sums, one part at a time,
     // once the parts are known to fit together.
     let mut parts = Vec::with_capacity(paths.len());
@@ -55,7 +63,8 @@ pub fn merge_parts(paths: &[PathBuf]) -> anyhow::Result<(Header, Accumulation)> 
         }
     }
     parts.sort_by_key(|(_, h)| (h.first, h.end));
-    let mut next = 0;
+    let start = if whole { 0 } else { parts[0].1.first };
+    let mut next = start;
     for (i, (p, h)) in parts.iter().enumerate() {
         if h.first < next {
             let (q, g) = &parts[i - 1];
@@ -79,7 +88,7 @@ pub fn merge_parts(paths: &[PathBuf]) -> anyhow::Result<(Header, Accumulation)> 
         }
         next = h.end;
     }
-    if next < h0.spp {
+    if whole && next < h0.spp {
         bail!(
             "samples {next}..{} of {} are missing: no part holds them",
             h0.spp,
@@ -103,8 +112,8 @@ pub fn merge_parts(paths: &[PathBuf]) -> anyhow::Result<(Header, Accumulation)> 
         bail!("no partial render to merge");
     };
     let header = Header {
-        first: 0,
-        end: h0.spp,
+        first: start,
+        end: next,
         ..h0
     };
     Ok((header, acc))
@@ -122,8 +131,22 @@ pub fn run(args: &MergeArgs) -> anyhow::Result<ExitCode> {
     {
         eyelight_hdr::check_output(out)?;
     }
-    let (h, acc) = merge_parts(&args.parts)?;
+    let (h, acc) = merge_parts(&args.parts, !args.partial)?;
     let (w, hgt) = (acc.width(), acc.height());
+    if args.partial {
+        eyelight_hdr::write_atomic(&args.out, &crate::partial::encode(&h, &acc))?;
+        println!(
+            "{}: {w}×{hgt}, {}, samples {}..{} of {} from {} part(s); wrote {} (a partial render)",
+            h.input,
+            h.frame,
+            h.first,
+            h.end,
+            h.spp,
+            args.parts.len(),
+            args.out.display()
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
     write(&args.out, w, hgt, acc.mean())?;
     let mut outputs = vec![args.out.display().to_string()];
     if let Some(p) = &args.indirect {

@@ -1,7 +1,10 @@
 //! `eyelight sweep SCENE.gltf|SCENARIO.ron [--ticks LIST] [--out DIR]
 //! [--size WxH] [--spp N] [--configs LIST] [--full] [--repeats N]
-//! [--jitter]`: LPV configurations against the CPU path tracer's ground
-//! truth, speed against error.
+//! [--jitter] [--shard I/N]` (and `eyelight sweep --merge DIR... [--out
+//! DIR]`): LPV configurations against the CPU path tracer's ground truth,
+//! speed against error. A shard runs every N-th work item (configuration ×
+//! tick) and writes its rows; the merge writes from all shards' rows what
+//! one process writes ([`finish`], `crate::cli::sweep_shard`).
 //!
 //! Each frame's reference is rendered once (`eyelight-reference`, direct
 //! light and exactly one indirect bounce — what the LPV models —, stand-in
@@ -329,11 +332,7 @@ pub fn run_with(args: &SweepArgs, clock: Clock) -> anyhow::Result<ExitCode> {
         let (settings, adapter, rows) = crate::cli::sweep_shard::merge(&args.merge)?;
         std::fs::create_dir_all(&args.out)
             .with_context(|| format!("{}: cannot create the folder", args.out.display()))?;
-        println!(
-            "merged {} folder(s): {} rows",
-            args.merge.len(),
-            rows.len()
-        );
+        println!("merged {} folder(s): {} rows", args.merge.len(), rows.len());
         finish(&settings, &adapter, &rows, &args.out)?;
         return Ok(ExitCode::SUCCESS);
     }
@@ -565,12 +564,7 @@ fn run_items(
 /// Write sweep.csv, sweep.png and sweep.md into `out` from the rows of
 /// every work item in order (configuration-major): one function of its
 /// inputs, so a merge of shards writes what one process writes.
-pub fn finish(
-    settings: &Settings,
-    adapter: &str,
-    rows: &[Row],
-    out: &Path,
-) -> anyhow::Result<()> {
+pub fn finish(settings: &Settings, adapter: &str, rows: &[Row], out: &Path) -> anyhow::Result<()> {
     let t = settings.ticks.len().max(1);
     if rows.len() != settings.configs.len() * settings.ticks.len() {
         bail!(

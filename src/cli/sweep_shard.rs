@@ -245,7 +245,10 @@ fn shard_files(dirs: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
             })
             .collect();
         if mine.is_empty() {
-            bail!("{}: no sweep shard (shard-I-of-N.csv) in the folder", d.display());
+            bail!(
+                "{}: no sweep shard (shard-I-of-N.csv) in the folder",
+                d.display()
+            );
         }
         mine.sort();
         out.extend(mine);

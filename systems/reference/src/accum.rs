@@ -36,8 +36,7 @@ pub struct Fixed(pub [u64; LIMBS]);
 impl Fixed {
     /// `round(v · 2⁹⁶)` for `v` in [0, 2⁷⁶] (anything else is clamped).
     pub fn of(v: f64) -> Fixed {
-        // `!(v > 0)` also catches NaN.
-        if !(v > 0.0) {
+        if v.is_nan() || v <= 0.0 {
             return Fixed::default();
         }
         let v = v.min((1u128 << 76) as f64);
@@ -192,11 +191,12 @@ impl Accumulation {
             return Err(AccumulationError::Length(limbs.len(), width, height, want));
         }
         if first as u64 + samples as u64 > MAX_SAMPLES as u64 {
-            return Err(AccumulationError::TooMany(first, first.saturating_add(samples)));
+            return Err(AccumulationError::TooMany(
+                first,
+                first.saturating_add(samples),
+            ));
         }
-        let mut numbers = limbs
-            .chunks_exact(LIMBS)
-            .map(|l| Fixed([l[0], l[1], l[2]]));
+        let mut numbers = limbs.chunks_exact(LIMBS).map(|l| Fixed([l[0], l[1], l[2]]));
         let mut three = || [0; 3].map(|_| numbers.next().unwrap_or_default());
         let sums = (0..pixels)
             .map(|_| Sums {
