@@ -33,7 +33,8 @@ if ! command -v slurmctld >/dev/null || ! command -v munged >/dev/null; then
     apt-get install -y slurm-wlm munge
 fi
 
-rm -rf "$WORK"
+# A previous run's daemons may still be writing their state: retry.
+rm -rf "$WORK" 2>/dev/null || { sleep 3; rm -rf "$WORK"; }
 mkdir -p "$WORK/state/ctld" "$WORK/state/d" "$WORK/out"
 HOST=$(hostname -s)
 export SLURM_CONF="$WORK/slurm.conf"
@@ -82,6 +83,7 @@ munge -n | unmunge >/dev/null
 PIDS=()
 cleanup() {
     for p in "${PIDS[@]}"; do kill "$p" 2>/dev/null || true; done
+    for p in "${PIDS[@]}"; do wait "$p" 2>/dev/null || true; done
 }
 trap cleanup EXIT
 slurmctld -D -i -f "$SLURM_CONF" >"$WORK/slurmctld.out" 2>&1 &
