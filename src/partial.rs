@@ -183,7 +183,7 @@ pub fn encode(header: &Header, acc: &Accumulation) -> Vec<u8> {
 /// error naming the file.
 pub fn read(path: &Path) -> anyhow::Result<(Header, Accumulation)> {
     read_inner(path, true)
-        .map(|(h, a)| (h, a.unwrap_or_else(|| Accumulation::new(1, 1, 0))))
+        .and_then(|(h, a)| Ok((h, a.ok_or_else(|| anyhow!("no sums read"))?)))
         .with_context(|| path.display().to_string())
 }
 
