@@ -34,30 +34,8 @@ pub const MAX_HEADER: u32 = 64 * 1024;
 const PIXEL_BYTES: u64 = (PER_PIXEL * LIMBS * 8) as u64;
 
 /// FNV-1a 64 over bytes (offset basis 0xcbf29ce484222325, prime
-/// 0x100000001b3).
-#[derive(Clone, Copy, Debug)]
-pub struct Fnv(pub u64);
-
-impl Default for Fnv {
-    fn default() -> Fnv {
-        Fnv(0xcbf2_9ce4_8422_2325)
-    }
-}
-
-impl Fnv {
-    pub fn bytes(&mut self, b: &[u8]) {
-        for &x in b {
-            self.0 = (self.0 ^ x as u64).wrapping_mul(0x0100_0000_01b3);
-        }
-    }
-}
-
-impl std::fmt::Write for Fnv {
-    fn write_str(&mut self, s: &str) -> std::fmt::Result {
-        self.bytes(s.as_bytes());
-        Ok(())
-    }
-}
+/// 0x100000001b3): the world's digest accumulator.
+pub use eyelight_world::digest::Fnv1a64 as Fnv;
 
 /// What a part says of itself. Two parts join when everything but
 /// `input`, `first` and `end` is equal.
@@ -175,7 +153,7 @@ pub fn encode(header: &Header, acc: &Accumulation) -> Vec<u8> {
     }
     let mut f = Fnv::default();
     f.bytes(&out);
-    out.extend_from_slice(&f.0.to_le_bytes());
+    out.extend_from_slice(&f.finish().to_le_bytes());
     out
 }
 
@@ -262,7 +240,7 @@ fn read_inner(path: &Path, sums: bool) -> anyhow::Result<(Header, Option<Accumul
     f.bytes(&head);
     f.bytes(text.as_bytes());
     f.bytes(sums);
-    if f.0.to_le_bytes() != tail {
+    if f.finish().to_le_bytes() != tail {
         bail!("damaged: its digest does not match its contents");
     }
     let limbs: Vec<u64> = sums
@@ -305,7 +283,7 @@ mod tests {
         ] {
             let mut f = Fnv::default();
             f.bytes(s.as_bytes());
-            assert_eq!(f.0, want, "{s:?}");
+            assert_eq!(f.finish(), want, "{s:?}");
         }
     }
 

@@ -364,7 +364,7 @@ pub fn run_with(args: &SweepArgs, clock: Clock) -> anyhow::Result<ExitCode> {
         repeats: args.repeats,
         configs: configs.iter().map(|c| c.name.clone()).collect(),
         ticks: frames.iter().map(|f| f.0).collect(),
-        scene: format!("{:016x}", digest.0),
+        scene: format!("{:016x}", digest.finish()),
     };
     let t = frames.len();
     let items: Vec<usize> = (0..configs.len() * t)

@@ -102,7 +102,7 @@ pub fn encode(
     }
     let mut f = Fnv::default();
     f.bytes(s.as_bytes());
-    let _ = writeln!(s, "digest={:016x}", f.0);
+    let _ = writeln!(s, "digest={:016x}", f.finish());
     s
 }
 
@@ -141,7 +141,7 @@ fn read_shard(path: &Path) -> anyhow::Result<Shard> {
     };
     let mut f = Fnv::default();
     f.bytes(body.as_bytes());
-    if format!("{:016x}", f.0) != digest {
+    if format!("{:016x}", f.finish()) != digest {
         bail!("damaged: its digest does not match its contents");
     }
     let mut lines = body.lines().skip(1);

@@ -68,6 +68,14 @@ impl Fnv1a64 {
     }
 }
 
+/// Text hashed as its UTF-8 bytes (`write!` into a digest).
+impl std::fmt::Write for Fnv1a64 {
+    fn write_str(&mut self, s: &str) -> std::fmt::Result {
+        self.bytes(s.as_bytes());
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::Fnv1a64;

@@ -91,11 +91,11 @@ pub fn reference_of(
 /// materials, textures), the lights and the camera, through their `Debug`
 /// text (every float in its shortest round-trip form, so two frames have
 /// one digest only if their values are equal). Partial renders of one frame
-/// carry it ([`crate::partial`]).
+/// carry it (the command line's partial files).
 pub fn scene_digest(scene: &Scene, inputs: &FrameInputs) -> u64 {
     use std::fmt::Write as _;
     let posed = posed_scene(scene, inputs);
-    let mut f = crate::partial::Fnv::default();
+    let mut f = crate::digest::Fnv1a64::default();
     let _ = write!(f, "{posed:?}{:?}{:?}", inputs.lights, inputs.camera);
-    f.0
+    f.finish()
 }
