@@ -509,6 +509,7 @@ impl RsmPass {
     /// packing into [`Self::texels`] (`enc` must be submitted after the queue writes this
     /// makes, as for [`DirectRenderer::encode`]). Light `k`'s texels are
     /// [`Self::light_ranges`]`[k]` layers of `size²` records each.
+    #[allow(clippy::too_many_arguments)]
     pub fn encode_rsm(
         &mut self,
         ctx: &GpuContext,
