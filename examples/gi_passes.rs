@@ -106,7 +106,16 @@ fn main() -> Result<()> {
                 Ok(())
             })?;
             run(&mut |enc| {
-                rsm.encode_rsm(&ctx, enc, &buffers, &rbind, &lights, cascades[0].cell_size)?;
+                let bounds = eyelight_gpu::rsm::rsm_bounds(buffers.bounds(), &cascades);
+                rsm.encode_rsm(
+                    &ctx,
+                    enc,
+                    &buffers,
+                    &rbind,
+                    &lights,
+                    bounds,
+                    cascades[0].cell_size,
+                )?;
                 Ok(())
             })?;
             run(&mut |enc| {
