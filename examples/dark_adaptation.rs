@@ -4,14 +4,14 @@
 //! rod-cone break at 7-10 min, full adaptation at 30-40 min).
 //!
 //! Run: `cargo run --release --example dark_adaptation [-- OUT.png]`
-//! (default `docs/images/dark_adaptation.png`). The runs are the same
+//! (default `docs/images/dark_adaptation.png`; its SVG beside it). The runs are the same
 //! simulation as `eyelight adapt --stimulus 0:1000,600:0,3300:0 --hz 10`.
 
 use std::path::PathBuf;
 
 use eyelight::adapt::curve::{landmarks, DarkAdaptation};
 use eyelight::adapt::ModelKind;
-use eyelight::plot::{Band, Plot, Series};
+use eyelight::plot::{style, Band, Plot, Scale, Series};
 
 fn main() -> anyhow::Result<()> {
     let out = std::env::args()
@@ -21,8 +21,8 @@ fn main() -> anyhow::Result<()> {
     let run = DarkAdaptation::default();
     let mut series = Vec::new();
     for (kind, color, dashed) in [
-        (ModelKind::Ledda, [220, 110, 0], false),
-        (ModelKind::Pattanaik, [30, 90, 210], true),
+        (ModelKind::Ledda, style::CONE, false),
+        (ModelKind::Pattanaik, style::ROD, true),
     ] {
         let samples = run.run(kind);
         let dark = run.dark_part(&samples);
@@ -43,12 +43,12 @@ fn main() -> anyhow::Result<()> {
             l.initial_log,
             l.final_log
         );
-        let mut points = vec![(0.0, before)];
-        points.extend(dark.iter().map(|(m, s)| (*m, s.readout.threshold.log10())));
+        let mut points = vec![(0.0, 10f64.powf(before))];
+        points.extend(dark.iter().map(|(m, s)| (*m, s.readout.threshold)));
         series.push(Series {
             label: format!(
-                "{} {}/{}/{} MIN",
-                kind.name().to_uppercase(),
+                "{}: plateau/break/full {}/{}/{} min",
+                kind.name(),
                 fmt(l.cone_plateau),
                 fmt(l.rod_cone_break),
                 fmt(l.full_adaptation)
@@ -61,24 +61,23 @@ fn main() -> anyhow::Result<()> {
     let band = |x0: f64, x1: f64, label: &str| Band {
         x0,
         x1,
-        color: [236, 240, 226],
+        color: style::BAND,
         label: label.into(),
     };
-    let plot = Plot {
-        width: 960,
-        height: 540,
-        title: "DARK ADAPTATION AFTER 10 MIN AT 1000 CD/M2 (PLATEAU/BREAK/FULL)".into(),
-        x_label: "MINUTES IN THE DARK".into(),
-        y_label: "LOG10 THRESHOLD (CD/M2)".into(),
-        x_range: Some((0.0, 45.0)),
-        y_range: Some((-3.2, 2.2)),
-        series,
-        bands: vec![
-            band(2.0, 5.0, "PLATEAU"),
-            band(7.0, 10.0, "BREAK"),
-            band(30.0, 40.0, "FULL"),
-        ],
-    };
+    let mut plot = Plot::new(
+        "Dark adaptation after 10 min at 1000 cd/m²",
+        "time in the dark (min)",
+        "threshold (cd/m², log scale)",
+    );
+    plot.x_range = Some((0.0, 45.0));
+    plot.y_scale = Scale::Log;
+    plot.y_range = Some((1e-3, 1e3));
+    plot.series = series;
+    plot.bands = vec![
+        band(2.0, 5.0, "cone plateau"),
+        band(7.0, 10.0, "rod-cone break"),
+        band(30.0, 40.0, "full"),
+    ];
     plot.write_png(&out)?;
     println!("{}", out.display());
     Ok(())

@@ -61,7 +61,7 @@
 //! purpose, left out), median, 95th percentile (nearest rank) and largest
 //! over every tick of every scenario; and the integrated order against the
 //! default for `eye-cube`: the relative difference of the cone adaptation
-//! luminance, median and largest per scenario. Written to OUT: `wb3d_errors.png` (the angular
+//! luminance, median and largest per scenario. Written to OUT, each plot with its SVG beside it: `wb3d_errors.png` (the angular
 //! error of each estimator per frame), `wb3d_white.png` (the displayed
 //! white's x over the atrium's walkthrough per estimator) and
 //! `wb3d_side_by_side.png` (the display frame of [`PICTURE`] under no
@@ -76,7 +76,8 @@ use std::rc::Rc;
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
-use eyelight::plot::{Canvas, Marks, Plot, Rgb, Series};
+use eyelight::plot::{Marks, Plot, Rgb, Series};
+use eyelight::tiles::{tile, Layout, Tiled};
 use eyelight::reference::{inputs_at, posed_scene, reference_of};
 use eyelight::renderer::{
     gi_settings_of, FrameIlluminants, FrameInputs, GpuRenderer, HdrFrame, IlluminantRequest,
@@ -591,27 +592,20 @@ const COLORS: [Rgb; 12] = [
 
 /// The side-by-side picture: one panel per entry (`w × h` pixels, each
 /// drawn as a 2×2 block), a label above each.
-fn side_by_side(panels: &[(&str, &[[u8; 3]])], w: u32, h: u32) -> Canvas {
-    const PAD: u32 = 8;
-    const LABEL: u32 = 18;
-    const S: u32 = 2;
-    let n = panels.len() as u32;
-    let mut cv = Canvas::new(
-        n * w * S + (n + 1) * PAD,
-        h * S + LABEL + 2 * PAD,
-        [255, 255, 255],
-    );
-    for (i, (label, px)) in panels.iter().enumerate() {
-        let x0 = (PAD + i as u32 * (w * S + PAD)) as i64;
-        cv.text(x0, PAD as i64, label, [40, 40, 40]);
-        for y in 0..h * S {
-            for x in 0..w * S {
-                let c = px[((y / S) * w + x / S) as usize];
-                cv.put(x0 + x as i64, (PAD + LABEL + y) as i64, c);
-            }
-        }
-    }
-    cv
+fn side_by_side(panels: &[(&str, &[[u8; 3]])], w: u32, h: u32) -> Result<Tiled> {
+    let layout = Layout {
+        width: w,
+        height: h,
+        scale: 2,
+        columns: panels.len().max(1) as u32,
+        gap: 8,
+        caption: 18,
+        caption_above: true,
+        background: [255, 255, 255],
+        ink: [40, 40, 40],
+    };
+    let tiles: Vec<(String, &[[u8; 3]])> = panels.iter().map(|(l, p)| (l.to_string(), *p)).collect();
+    tile(&layout, &tiles)
 }
 
 fn main() -> Result<()> {
@@ -983,7 +977,7 @@ fn main() -> Result<()> {
         .map(|(k, (label, a))| Marks {
             label: label.clone(),
             color: COLORS[(k + 1) % COLORS.len()],
-            radius: 3,
+            radius: 4,
             points: a
                 .iter()
                 .enumerate()
@@ -992,28 +986,25 @@ fn main() -> Result<()> {
             labels: Vec::new(),
         })
         .collect();
-    let errors = Plot {
-        width: 1100,
-        height: 640,
-        title: "Recovery angular error per frame against the light reaching the eye".into(),
-        x_label: "frame (5 scenarios x 4 ticks, in table order)".into(),
-        y_label: "angular error, degrees".into(),
-        x_range: Some((0.0, frames.len() as f64 + 1.0)),
-        // Headroom above the data for the legend.
-        y_range: Some((
-            0.0,
-            2.2 * worst(
-                &error_series
-                    .iter()
-                    .flat_map(|s| s.1.clone())
-                    .collect::<Vec<_>>(),
-            ),
-        )),
-        series: Vec::new(),
-        bands: Vec::new(),
-    };
-    let png = errors.render_with_marks(&marks).png()?;
-    eyelight_hdr::write_atomic(&out_dir.join("wb3d_errors.png"), &png)?;
+    let mut errors = Plot::new(
+        "Recovery angular error per frame against the light reaching the eye",
+        "frame (5 scenarios × 4 ticks, in table order)",
+        "angular error (degrees)",
+    );
+    errors.width = 1200;
+    errors.height = 640;
+    errors.x_range = Some((0.0, frames.len() as f64 + 1.0));
+    errors.y_range = Some((
+        0.0,
+        1.05 * worst(
+            &error_series
+                .iter()
+                .flat_map(|s| s.1.clone())
+                .collect::<Vec<_>>(),
+        ),
+    ));
+    errors.marks = marks;
+    errors.write_png(&out_dir.join("wb3d_errors.png"))?;
     let rp = replays
         .iter()
         .find(|r| r.name == PICTURE.0)
@@ -1038,24 +1029,21 @@ fn main() -> Result<()> {
             })
         })
         .collect();
-    let white = Plot {
-        width: 1100,
-        height: 640,
-        title: format!("Displayed white, {} walkthrough, per estimator", PICTURE.0),
-        x_label: "time, s".into(),
-        y_label: "adapted white x (CIE 1931)".into(),
-        x_range: None,
-        y_range: None,
-        series,
-        bands: Vec::new(),
-    };
+    let mut white = Plot::new(
+        &format!("Displayed white, {} walkthrough, per estimator", PICTURE.0),
+        "time (s)",
+        "adapted white x (CIE 1931)",
+    );
+    white.width = 1200;
+    white.height = 640;
+    white.series = series;
     white.write_png(&out_dir.join("wb3d_white.png"))?;
     let picture = picture.context("the picture's scenario")?;
     let panels: Vec<(&str, &[[u8; 3]])> = PANELS
         .iter()
         .filter_map(|&(j, label)| Some((label, picture[j].as_deref()?)))
         .collect();
-    let pic = side_by_side(&panels, GPU_SIZE.0, GPU_SIZE.1).png()?;
+    let pic = side_by_side(&panels, GPU_SIZE.0, GPU_SIZE.1)?.png()?;
     eyelight_hdr::write_atomic(&out_dir.join("wb3d_side_by_side.png"), &pic)?;
     println!(
         "\nWritten: {} (angular error per frame), {} (the {} walkthrough's displayed white), {} ({} panels at {:.0} % of the {} walkthrough).",

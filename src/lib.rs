@@ -8,8 +8,10 @@ pub mod cli;
 pub mod lpv_auto;
 pub mod plot;
 pub mod preview;
+pub mod report;
 pub mod reference;
 pub mod renderer;
+pub mod tiles;
 pub mod world;
 
 pub use eyelight_adapt as adapt;

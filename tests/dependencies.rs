@@ -264,11 +264,12 @@ const GRAPH: &[Crate] = &[
             "image",
             "indicatif",
             "png",
+            "plotters",
             "rayon",
             "serde",
             "serde_json",
         ],
-        dev: &["criterion", "proptest"],
+        dev: &["criterion", "proptest", "roxmltree"],
     },
 ];
 

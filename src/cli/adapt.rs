@@ -15,8 +15,8 @@
 //! | `threshold_cd_m2` | detection threshold of a white test, cd/m² (min of the two branches) |
 //! | `threshold_cone_cd_m2`, `threshold_rod_cd_m2` | its cone and rod branches |
 //!
-//! and `DIR/adaptation.png`: log10 luminance against time (stimulus, cone
-//! and rod adaptation, threshold).
+//! and `DIR/adaptation.png` with `DIR/adaptation.svg`: luminance on a log
+//! axis against time (stimulus, cone and rod adaptation, threshold).
 //!
 //! Bounds: the run may have at most [`MAX_TICKS`] ticks and `state.csv` at
 //! most [`MAX_ROWS`] rows (about 130 bytes each); a longer run is refused
@@ -111,7 +111,7 @@ pub fn adaptation_plot(model: &str, schedule: &Schedule, samples: &[Sample]) -> 
         stim.push((end, steps[steps.len() - 1].1));
     }
     samples_plot(
-        &format!("EYELIGHT ADAPT --MODEL {}", model.to_uppercase()),
+        &format!("eyelight adapt --model {model}"),
         &stim,
         samples,
     )

@@ -14,7 +14,14 @@
 //!   [`TIMINGS_HEADER`]), which differ from run to run;
 //! - `contact.png`, up to 12 display frames evenly spread over the run, each
 //!   labelled with its time;
-//! - `adaptation.png`, the stimulus and the adaptation state over time;
+//! - `adaptation.png`, the stimulus and the adaptation state over time
+//!   (the scenario's cuts and light switches marked), `white.png` (the
+//!   displayed white and the estimate), `clipped.png` (the clipped and
+//!   crushed fractions) and `frame_times.png` (the stages' wall times per
+//!   tick), each with its SVG beside it (`crate::report::run`);
+//! - `report.html`, last: the page that ties them together (the scenario,
+//!   the preview, the contact sheet, the plots, a table of the run, links to
+//!   the frames and the tables; self-contained, no script);
 //! - `preview.png`, an animated PNG of the display frames at 10 frames per
 //!   second and at most 160 pixels wide (`crate::preview`);
 //! - `lpv_auto.txt` for a scenario with `gi: Auto`: the budget and the
@@ -25,7 +32,8 @@
 //!   world's state, the run's settings and every output's accumulated
 //!   state (`crate::world::snapshot`). `--resume` continues from it, and the
 //!   resumed run writes the same bytes as the uninterrupted one (frames
-//!   after N, `stats.csv`, `contact.png`, `adaptation.png`, `preview.png`).
+//!   after N, `stats.csv`, `contact.png`, `adaptation.png`, `preview.png`;
+//!   not the wall times' `timings.csv`, `frame_times.*` and `report.html`).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -37,7 +45,6 @@ use anyhow::{bail, Context};
 use clap::Args;
 
 use super::render::parse_size;
-use crate::plot::Canvas;
 use crate::preview::Preview;
 use crate::renderer::{scenario_gi, GpuRenderer, Renderer};
 use crate::world::digest::Fnv1a64;
@@ -264,9 +271,7 @@ struct FrameJob {
 }
 
 fn png_of(width: u32, height: u32, pixels: &[[u8; 3]]) -> anyhow::Result<Vec<u8>> {
-    let mut c = Canvas::new(width, height, [0, 0, 0]);
-    c.pixels = pixels.iter().flatten().copied().collect();
-    c.png()
+    crate::plot::png_rgb8(width, height, pixels.as_flattened())
 }
 
 fn write_frame(out: &Path, job: &FrameJob) -> anyhow::Result<()> {
@@ -299,29 +304,27 @@ pub fn sheet_ticks(ticks: u64) -> Vec<u64> {
 }
 
 /// A sheet of frames in 4 columns, each with its time below it.
-fn contact_sheet(w: u32, h: u32, frames: &[(u64, Vec<[u8; 3]>)]) -> Canvas {
-    const GAP: u32 = 6;
-    const LABEL: u32 = 20;
-    let cols = (frames.len() as u32).clamp(1, 4);
-    let rows = (frames.len() as u32).div_ceil(cols).max(1);
-    let mut c = Canvas::new(
-        cols * (w + GAP) + GAP,
-        rows * (h + GAP + LABEL) + GAP,
-        [24, 24, 24],
-    );
-    for (i, (t_ns, px)) in frames.iter().enumerate() {
-        let (col, row) = (i as u32 % cols, i as u32 / cols);
-        let x0 = (GAP + col * (w + GAP)) as i64;
-        let y0 = (GAP + row * (h + GAP + LABEL)) as i64;
-        for y in 0..h as i64 {
-            for x in 0..w as i64 {
-                c.put(x0 + x, y0 + y, px[(y * w as i64 + x) as usize]);
-            }
-        }
-        let label = format!("{:.2} S", *t_ns as f64 * 1e-9);
-        c.text(x0, y0 + h as i64 + 4, &label, [220, 220, 220]);
-    }
-    c
+fn contact_sheet(
+    w: u32,
+    h: u32,
+    frames: &[(u64, Vec<[u8; 3]>)],
+) -> anyhow::Result<crate::tiles::Tiled> {
+    let layout = crate::tiles::Layout {
+        width: w,
+        height: h,
+        scale: 1,
+        columns: 4,
+        gap: 6,
+        caption: 20,
+        caption_above: false,
+        background: [24, 24, 24],
+        ink: [220, 220, 220],
+    };
+    let tiles: Vec<(String, &[[u8; 3]])> = frames
+        .iter()
+        .map(|(t_ns, px)| (format!("{:.2} s", *t_ns as f64 * 1e-9), &px[..]))
+        .collect();
+    crate::tiles::tile(&layout, &tiles)
 }
 
 /// The snapshot's payload: its tag, the plan, the world, the outputs.
@@ -467,9 +470,13 @@ pub fn run(args: &RunArgs) -> anyhow::Result<ExitCode> {
         None => String::new(),
     };
     let started = Instant::now();
+    let mut gi_text = None;
     let (renderer, adapter): (Box<dyn Renderer>, String) = match plan.renderer {
         RendererKind::Gpu => {
             let gi = scenario_gi(&scenario, &scene)?;
+            gi_text = gi
+                .as_ref()
+                .map(|g| format!("{:?}; {:?}", g.config, g.propagation));
             if let Some(g) = &gi {
                 g.config
                     .validate()
@@ -491,6 +498,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<ExitCode> {
         ),
     };
     let step_ns = scenario.clock().step_ns;
+    let report_scenario = scenario.clone();
     let mut walk = Walkthrough::new(scenario, scene, renderer)?;
     let mut outputs = Outputs {
         stats: String::new(),
@@ -677,20 +685,38 @@ pub fn run(args: &RunArgs) -> anyhow::Result<ExitCode> {
         format!("{TIMINGS_HEADER}\n{}", outputs.timings).as_bytes(),
     )?;
     let contact = out_dir.join("contact.png");
-    write_atomic(&contact, &contact_sheet(w, h, &outputs.sheet).png()?)?;
+    write_atomic(&contact, &contact_sheet(w, h, &outputs.sheet)?.png()?)?;
     let adaptation = out_dir.join("adaptation.png");
-    let title = format!(
-        "EYELIGHT RUN {}",
-        scenario_file
-            .file_stem()
-            .map_or(String::new(), |s| s.to_string_lossy().to_uppercase())
-    );
-    visual::adaptation_plot(&title, &outputs.plot, step_ns).write_png(&adaptation)?;
     let preview = out_dir.join("preview.png");
     let p = &outputs.preview;
     if let Some(bytes) = p.apng()? {
         write_atomic(&preview, &bytes)?;
     }
+    // The plots (adaptation.png among them) and the page, last.
+    let report = crate::report::run::write(&crate::report::run::RunReport {
+        out_dir: &out_dir,
+        scenario_file: &scenario_file,
+        scenario: &report_scenario,
+        ticks,
+        every: plan.every,
+        width: w,
+        height: h,
+        step_ns,
+        renderer: match plan.renderer {
+            RendererKind::Gpu => "gpu",
+            RendererKind::Flat => "flat",
+        },
+        adapter: &adapter,
+        gi: gi_text,
+        last_t_ns: last.t_ns,
+        sim_digest: last.digests.simulation,
+        world_digest: last.digests.world,
+        wall_s: started.elapsed().as_secs_f64(),
+        resumed: resumed.as_ref().map(|(snap, ..)| (first, snap.clone())),
+        stats_csv: &format!("{STATS_HEADER}\n{}", outputs.stats),
+        timings_csv: &format!("{TIMINGS_HEADER}\n{}", outputs.timings),
+        samples: &outputs.plot,
+    })?;
     let resumed_note = match &resumed {
         Some((snap, ..)) => format!(" (resumed at tick {first} from {})", snap.display()),
         None => String::new(),
@@ -704,7 +730,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<ExitCode> {
         None => String::new(),
     };
     println!(
-        "{}: {ticks} ticks ({} s) at {w}×{h} on {adapter} in {:.1} s{resumed_note}\n  {written} frames: frame_NNNNN.png (display, sRGB) and frame_NNNNN.exr (HDR, cd/m²), every {} ticks and the last\n  {} (deterministic per-tick rows)\n  {} (wall times)\n  {}\n  {}\n  {} (animated PNG, {} frames of {}×{} at {} ms){snapshot_note}{auto_report}\n  final digests: simulation {:016x}, world {:016x}",
+        "{}: {ticks} ticks ({} s) at {w}×{h} on {adapter} in {:.1} s{resumed_note}\n  {written} frames: frame_NNNNN.png (display, sRGB) and frame_NNNNN.exr (HDR, cd/m²), every {} ticks and the last\n  {} (deterministic per-tick rows)\n  {} (wall times)\n  {}\n  {} (with white, clipped and frame_times: PNG and SVG)\n  {} (animated PNG, {} frames of {}×{} at {} ms){snapshot_note}{auto_report}\n  {} (the report)\n  final digests: simulation {:016x}, world {:016x}",
         out_dir.display(),
         time_s(last.t_ns),
         started.elapsed().as_secs_f64(),
@@ -718,6 +744,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<ExitCode> {
         p.width,
         p.height,
         p.delay_ms,
+        report.display(),
         last.digests.simulation,
         last.digests.world,
     );

@@ -69,7 +69,7 @@ use crate::cli::render::parse_size;
 use crate::cli::tonemap::refuse;
 use crate::lpv_auto::config::{default_configs, full_configs, Config};
 use crate::lpv_auto::metrics::{curve_of, delta_e, errors, luminance, pareto_front};
-use crate::plot::{Marks, Plot, Series};
+use crate::plot::{style, Marks, Plot, Scale, Series};
 use crate::reference::{inputs_at, reference_of};
 use crate::renderer::{FrameInputs, GpuRenderer, ObjectIndex, Renderer};
 use eyelight_gpu::GiSettings;
@@ -504,11 +504,10 @@ fn write_plot(
     front: &[usize],
     refs: &Refs,
 ) -> anyhow::Result<()> {
-    // log10 of both axes (the times and errors span decades).
-    let lg = |v: f64| v.max(1e-12).log10();
+    // Log axes: the times and errors span decades.
     let all: Vec<(f64, f64)> = summaries
         .iter()
-        .map(|s| (lg(s.time_min_ms), lg(s.hdr_rel_mse)))
+        .map(|s| (s.time_min_ms, s.hdr_rel_mse.max(1e-12)))
         .collect();
     let mut on: Vec<(f64, f64, String)> = front
         .iter()
@@ -521,60 +520,92 @@ fn write_plot(
         .filter(|i| !front.contains(i))
         .map(|i| all[i])
         .collect();
-    let (mut x0, mut x1) = (f64::INFINITY, f64::NEG_INFINITY);
-    for p in &all {
-        x0 = x0.min(p.0);
-        x1 = x1.max(p.0);
-    }
-    let pad = (0.05 * (x1 - x0)).max(0.05);
+    let (x0, x1) = all.iter().fold((f64::INFINITY, 0.0f64), |(a, b), p| {
+        (a.min(p.0), b.max(p.0))
+    });
     // The reference's own noise's share of the relative MSE.
     let floor = refs.iter().map(|r| r.mse_floor).sum::<f64>() / refs.len().max(1) as f64;
-    let plot = Plot {
-        width: 800,
-        height: 500,
-        title: format!(
-            "{}: time against error",
-            input.file_name().unwrap_or_default().to_string_lossy()
-        ),
-        x_label: "log10 time per frame, min (ms)".into(),
-        y_label: "log10 HDR relative MSE".into(),
-        x_range: Some((x0 - pad, x1 + pad)),
-        y_range: None,
-        series: vec![
-            Series {
-                label: "Pareto front".into(),
-                color: [200, 40, 40],
-                dashed: false,
-                points: on.clone(),
-            },
-            Series {
-                label: "reference noise".into(),
-                color: [120, 120, 120],
-                dashed: true,
-                points: vec![(x0 - pad, lg(floor)), (x1 + pad, lg(floor))],
-            },
-        ],
-        bands: vec![],
-    };
-    let marks = [
+    let name = input.file_name().unwrap_or_default().to_string_lossy();
+    let mut plot = Plot::new(
+        &format!("eyelight sweep {name}: time against error"),
+        "time per frame, minimum (ms, log scale)",
+        "HDR relative MSE (log scale)",
+    );
+    plot.width = 1000;
+    plot.height = 600;
+    plot.x_scale = Scale::Log;
+    plot.y_scale = Scale::Log;
+    plot.series = vec![
+        Series {
+            label: "Pareto front".into(),
+            color: style::PALETTE[3],
+            dashed: false,
+            points: on.clone(),
+        },
+        Series {
+            label: "reference noise".into(),
+            color: style::MUTED,
+            dashed: true,
+            points: vec![(x0 * 0.5, floor.max(1e-12)), (x1 * 2.0, floor.max(1e-12))],
+        },
+    ];
+    plot.marks = vec![
         Marks {
             label: "on the front".into(),
-            color: [200, 40, 40],
+            color: style::PALETTE[3],
             radius: 4,
             points: on,
             labels,
         },
         Marks {
             label: "dominated".into(),
-            color: [60, 90, 200],
+            color: style::PALETTE[4],
             radius: 3,
             points: off,
             labels: vec![],
         },
     ];
-    let bytes = plot.render_with_marks(&marks).png()?;
-    eyelight_hdr::write_atomic(path, &bytes)?;
-    Ok(())
+    plot.write_png(path)?;
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let rows: Vec<crate::report::sweep::SweepRow> = summaries
+        .iter()
+        .enumerate()
+        .map(|(i, s)| crate::report::sweep::SweepRow {
+            config: s.config.clone(),
+            front: front.contains(&i),
+            time_min_ms: s.time_min_ms,
+            cells: vec![
+                format!("{:.2}", s.time_min_ms),
+                format!("{:.2}", s.time_ms),
+                format!("{:.3e}", s.hdr_rel_mse),
+                format!("{:.4}", s.hdr_mean_rel),
+                format!("{:.3e}", s.indirect_rel_mse),
+                format!("{:.4}", s.indirect_mean_rel),
+                format!("{:.3}", s.delta_e),
+            ],
+        })
+        .collect();
+    crate::report::sweep::write(
+        dir,
+        &format!("eyelight sweep {name}"),
+        &format!(
+            "{} configurations against the path tracer's reference (its noise's share of the \
+             HDR relative MSE {floor:.2e}); means over the ticks, the front on the minimum \
+             time and the HDR relative MSE.",
+            summaries.len()
+        ),
+        (plot.width, plot.height),
+        &[
+            "ms/frame, min",
+            "ms/frame, median",
+            "HDR rel. MSE",
+            "HDR mean rel. err.",
+            "indirect rel. MSE",
+            "indirect mean rel. err.",
+            "mean ΔE*ab (CIE76)",
+        ],
+        &rows,
+    )
 }
 
 fn markdown(
