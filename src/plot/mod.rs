@@ -7,6 +7,7 @@
 //! bytes on every machine.
 
 pub mod labels;
+mod raster;
 pub mod style;
 
 use std::path::Path;
@@ -14,7 +15,9 @@ use std::path::Path;
 use anyhow::{anyhow, Context};
 use eyelight_adapt::Sample;
 use image::ImageEncoder;
+use plotters::coord::ranged1d::ValueFormatter;
 use plotters::coord::Shift;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::prelude::*;
 
 use labels::Rect;
@@ -119,13 +122,14 @@ impl Plot {
     /// The plot's RGB8 pixels, row-major, top row first.
     pub fn pixels(&self) -> anyhow::Result<Vec<u8>> {
         let (w, h) = self.size();
-        let mut buf = vec![255u8; w as usize * h as usize * 3];
+        let k = raster::K as usize;
+        let mut buf = vec![255u8; w as usize * h as usize * 3 * k * k];
         {
-            let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+            let root = raster::Raster::new(&mut buf, (w, h)).into_drawing_area();
             draw(self, &root)?;
             root.present().map_err(|e| anyhow!("{e}"))?;
         }
-        Ok(buf)
+        Ok(raster::downsample(&buf, (w, h)))
     }
 
     /// The plot as a PNG (8-bit RGB).
@@ -183,13 +187,25 @@ pub fn caption(
     texts: &[(i32, i32, &str, Rgb)],
 ) -> anyhow::Result<()> {
     style::register_font();
-    let root = BitMapBackend::with_buffer(pixels, (width, height)).into_drawing_area();
+    let k = raster::K as usize;
+    let mut big = vec![0u8; pixels.len() * k * k];
+    // The picture at K× (nearest), the text drawn over it, filtered down.
+    let (w, h) = (width as usize, height as usize);
+    for y in 0..h * k {
+        for x in 0..w * k {
+            let (s, d) = (((y / k) * w + x / k) * 3, (y * w * k + x) * 3);
+            big[d..d + 3].copy_from_slice(&pixels[s..s + 3]);
+        }
+    }
+    let root = raster::Raster::new(&mut big, (width, height)).into_drawing_area();
     for &(x, y, t, c) in texts {
         let ts = text_style(size_px, c);
         root.draw_text(t, &ts, (x, y))
             .map_err(|e| anyhow!("{e}"))?;
     }
     root.present().map_err(|e| anyhow!("{e}"))?;
+    drop(root);
+    pixels.copy_from_slice(&raster::downsample(&big, (width, height)));
     Ok(())
 }
 
@@ -221,7 +237,11 @@ pub fn tick_label(v: f64) -> String {
 }
 
 fn text_style(size: u32, color: Rgb) -> TextStyle<'static> {
-    TextStyle::from((FONT, size).into_font()).color(&rgb(color))
+    TextStyle {
+        font: (FONT, size).into_font(),
+        color: rgb(color).to_backend_color(),
+        pos: Pos::new(HPos::Left, VPos::Top),
+    }
 }
 
 /// The finite range of `values` (of the positive ones on a log axis),
@@ -260,6 +280,40 @@ fn decades(lo: f64, hi: f64) -> (f64, f64) {
     let a = lo.log10().floor();
     let b = hi.log10().ceil().max(a + 1.0);
     (10f64.powf(a), 10f64.powf(b))
+}
+
+/// The labelled and the fine ticks of a log axis over `[lo, hi]` (whole
+/// decades): every decade labelled, with 2 and 5 × 10^k too when the axis
+/// spans at most two decades; fine lines at every 1-9 × 10^k.
+pub fn log_ticks(lo: f64, hi: f64) -> (Vec<f64>, Vec<f64>) {
+    let (a, b) = (lo.log10().round() as i32, hi.log10().round() as i32);
+    let few = b - a <= 2;
+    let (mut bold, mut light) = (Vec::new(), Vec::new());
+    for e in a..=b {
+        let d = 10f64.powi(e);
+        for m in 1..10 {
+            let v = m as f64 * d;
+            if v > hi * (1.0 + 1e-9) {
+                break;
+            }
+            if m == 1 || (few && (m == 2 || m == 5)) {
+                bold.push(v);
+            }
+            light.push(v);
+        }
+    }
+    (bold, light)
+}
+
+fn log_axis(
+    lo: f64,
+    hi: f64,
+) -> plotters::coord::combinators::WithKeyPoints<plotters::coord::combinators::LogCoord<f64>> {
+    let (bold, light) = log_ticks(lo, hi);
+    (lo..hi)
+        .log_scale()
+        .with_key_points(bold)
+        .with_light_points(light)
 }
 
 /// A legend entry's swatch.
@@ -356,19 +410,19 @@ fn draw<DB: DrawingBackend>(plot: &Plot, root: &DrawingArea<DB, Shift>) -> anyho
         }
         (Scale::Linear, Scale::Log) => {
             let mut c = builder
-                .build_cartesian_2d(x0..x1, (y0..y1).log_scale())
+                .build_cartesian_2d(x0..x1, log_axis(y0, y1))
                 .map_err(de)?;
             body(plot, &mut c, root, ranges)?
         }
         (Scale::Log, Scale::Linear) => {
             let mut c = builder
-                .build_cartesian_2d((x0..x1).log_scale(), y0..y1)
+                .build_cartesian_2d(log_axis(x0, x1), y0..y1)
                 .map_err(de)?;
             body(plot, &mut c, root, ranges)?
         }
         (Scale::Log, Scale::Log) => {
             let mut c = builder
-                .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
+                .build_cartesian_2d(log_axis(x0, x1), log_axis(y0, y1))
                 .map_err(de)?;
             body(plot, &mut c, root, ranges)?
         }
@@ -691,6 +745,16 @@ mod tests {
         assert_eq!(tick_label(2.5e-7), "2.5e-7");
         assert_eq!(tick_label(1e6), "1e6");
         assert_eq!(tick_label(-12.25), "-12.25");
+    }
+
+    #[test]
+    fn log_ticks_label_decades_and_more_on_short_axes() {
+        let (bold, light) = log_ticks(0.01, 10.0);
+        assert_eq!(bold.len(), 4);
+        assert!((bold[1] - 0.1).abs() < 1e-12 && (bold[3] - 10.0).abs() < 1e-9);
+        assert_eq!(light.len(), 28);
+        let (bold, _) = log_ticks(1.0, 100.0);
+        assert_eq!(bold, vec![1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0]);
     }
 
     #[test]

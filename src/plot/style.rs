@@ -11,7 +11,7 @@ pub const FONT: &str = "sans-serif";
 
 /// DejaVu Sans 2.37 (`assets/fonts/`, the Bitstream Vera licence): the
 /// font is part of the program, never looked up on the system.
-static FONT_BYTES: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+pub(crate) static FONT_BYTES: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 
 /// Text sizes, pixels (the font's size as plotters takes it: the line
 /// height; the em is about `size / 1.24`).
