@@ -69,7 +69,6 @@ use crate::cli::render::parse_size;
 use crate::cli::tonemap::refuse;
 use crate::lpv_auto::config::{default_configs, full_configs, Config};
 use crate::lpv_auto::metrics::{curve_of, delta_e, errors, luminance, pareto_front};
-use crate::plot::{style, Marks, Plot, Scale, Series};
 use crate::reference::{inputs_at, reference_of};
 use crate::renderer::{FrameInputs, GpuRenderer, ObjectIndex, Renderer};
 use eyelight_gpu::GiSettings;
@@ -504,67 +503,14 @@ fn write_plot(
     front: &[usize],
     refs: &Refs,
 ) -> anyhow::Result<()> {
-    // Log axes: the times and errors span decades.
-    let all: Vec<(f64, f64)> = summaries
+    let points: Vec<(String, f64, f64)> = summaries
         .iter()
-        .map(|s| (s.time_min_ms, s.hdr_rel_mse.max(1e-12)))
+        .map(|s| (s.config.clone(), s.time_min_ms, s.hdr_rel_mse))
         .collect();
-    let mut on: Vec<(f64, f64, String)> = front
-        .iter()
-        .map(|&i| (all[i].0, all[i].1, summaries[i].config.clone()))
-        .collect();
-    on.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let (on, labels): (Vec<(f64, f64)>, Vec<String>) =
-        on.into_iter().map(|(x, y, l)| ((x, y), l)).unzip();
-    let off: Vec<(f64, f64)> = (0..all.len())
-        .filter(|i| !front.contains(i))
-        .map(|i| all[i])
-        .collect();
-    let (x0, x1) = all.iter().fold((f64::INFINITY, 0.0f64), |(a, b), p| {
-        (a.min(p.0), b.max(p.0))
-    });
     // The reference's own noise's share of the relative MSE.
     let floor = refs.iter().map(|r| r.mse_floor).sum::<f64>() / refs.len().max(1) as f64;
     let name = input.file_name().unwrap_or_default().to_string_lossy();
-    let mut plot = Plot::new(
-        &format!("eyelight sweep {name}: time against error"),
-        "time per frame, minimum (ms, log scale)",
-        "HDR relative MSE (log scale)",
-    );
-    plot.width = 1000;
-    plot.height = 600;
-    plot.x_scale = Scale::Log;
-    plot.y_scale = Scale::Log;
-    plot.series = vec![
-        Series {
-            label: "Pareto front".into(),
-            color: style::PALETTE[3],
-            dashed: false,
-            points: on.clone(),
-        },
-        Series {
-            label: "reference noise".into(),
-            color: style::MUTED,
-            dashed: true,
-            points: vec![(x0 * 0.5, floor.max(1e-12)), (x1 * 2.0, floor.max(1e-12))],
-        },
-    ];
-    plot.marks = vec![
-        Marks {
-            label: "on the front".into(),
-            color: style::PALETTE[3],
-            radius: 4,
-            points: on,
-            labels,
-        },
-        Marks {
-            label: "dominated".into(),
-            color: style::PALETTE[4],
-            radius: 3,
-            points: off,
-            labels: vec![],
-        },
-    ];
+    let plot = crate::report::sweep::front_plot(&name, &points, front, floor);
     plot.write_png(path)?;
     let dir = path.parent().unwrap_or(Path::new("."));
     let rows: Vec<crate::report::sweep::SweepRow> = summaries
