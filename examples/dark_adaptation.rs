@@ -47,7 +47,7 @@ fn main() -> anyhow::Result<()> {
         points.extend(dark.iter().map(|(m, s)| (*m, s.readout.threshold)));
         series.push(Series {
             label: format!(
-                "{}: plateau/break/full {}/{}/{} min",
+                "{} ({} / {} / {} min)",
                 kind.name(),
                 fmt(l.cone_plateau),
                 fmt(l.rod_cone_break),
@@ -65,7 +65,7 @@ fn main() -> anyhow::Result<()> {
         label: label.into(),
     };
     let mut plot = Plot::new(
-        "Dark adaptation after 10 min at 1000 cd/m²",
+        "Dark adaptation after 10 min at 1000 cd/m² (plateau / break / full)",
         "time in the dark (min)",
         "threshold (cd/m², log scale)",
     );

@@ -597,10 +597,16 @@ where
         if b.x1 < xlo || b.x0 > xhi {
             continue;
         }
+        // At the band's top left, a line lower for each label it would
+        // overlap.
         let (px, py) = chart.backend_coord(&(b.x0.max(xlo), yhi));
-        root.draw_text(&b.label, &note, (px + 4, py + 4)).map_err(de)?;
         let (tw, th) = root.estimate_text_size(&b.label, &note).map_err(de)?;
-        taken.push(Rect::at(px + 4, py + 4, (tw, th)));
+        let mut r = Rect::at(px + 4, py + 4, (tw, th));
+        while taken.iter().any(|t| t.overlaps(&r)) && r.y1 < frame.y1 {
+            r = Rect::at(r.x0, r.y0 + th as i32 + 3, (tw, th));
+        }
+        root.draw_text(&b.label, &note, (r.x0, r.y0)).map_err(de)?;
+        taken.push(r);
     }
     // Marks and their labels.
     let mut pts_px = Vec::new();
