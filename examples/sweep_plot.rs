@@ -62,6 +62,11 @@ fn main() -> anyhow::Result<()> {
     let plot = eyelight::report::sweep::front_plot(name, &points, &front, floor);
     let out = PathBuf::from(out);
     plot.write_png(&out)?;
-    println!("{} ({} configurations, {} on the front)", out.display(), rows.len(), front.len());
+    println!(
+        "{} ({} configurations, {} on the front)",
+        out.display(),
+        rows.len(),
+        front.len()
+    );
     Ok(())
 }

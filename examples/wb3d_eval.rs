@@ -77,12 +77,12 @@ use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use eyelight::plot::{Marks, Plot, Rgb, Series};
-use eyelight::tiles::{tile, Layout, Tiled};
 use eyelight::reference::{inputs_at, posed_scene, reference_of};
 use eyelight::renderer::{
     gi_settings_of, FrameIlluminants, FrameInputs, GpuRenderer, HdrFrame, IlluminantRequest,
     Renderer,
 };
+use eyelight::tiles::{tile, Layout, Tiled};
 use eyelight::world::Walkthrough;
 use eyelight_reference::eye::{emitter_mask, eye_irradiance_with};
 use eyelight_reference::trace::Tracer;
@@ -604,7 +604,8 @@ fn side_by_side(panels: &[(&str, &[[u8; 3]])], w: u32, h: u32) -> Result<Tiled> 
         background: [255, 255, 255],
         ink: [40, 40, 40],
     };
-    let tiles: Vec<(String, &[[u8; 3]])> = panels.iter().map(|(l, p)| (l.to_string(), *p)).collect();
+    let tiles: Vec<(String, &[[u8; 3]])> =
+        panels.iter().map(|(l, p)| (l.to_string(), *p)).collect();
     tile(&layout, &tiles)
 }
 

@@ -8,9 +8,9 @@ pub mod cli;
 pub mod lpv_auto;
 pub mod plot;
 pub mod preview;
-pub mod report;
 pub mod reference;
 pub mod renderer;
+pub mod report;
 pub mod tiles;
 pub mod world;
 

@@ -63,7 +63,11 @@ pub fn tile(layout: &Layout, frames: &[(String, &[[u8; 3]])]) -> anyhow::Result<
         let (col, row) = (i as u32 % cols, i as u32 / cols);
         let x0 = l.gap + col * (tw + l.gap);
         let top = l.gap + row * (th + l.gap + l.caption);
-        let y0 = if l.caption_above { top + l.caption } else { top };
+        let y0 = if l.caption_above {
+            top + l.caption
+        } else {
+            top
+        };
         for y in 0..th {
             for x in 0..tw {
                 let c = px[((y / s) * l.width + x / s) as usize];
@@ -106,7 +110,11 @@ mod tests {
         };
         let t = tile(
             &layout,
-            &[("a".into(), &red[..]), ("b".into(), &blue[..]), ("c".into(), &red[..])],
+            &[
+                ("a".into(), &red[..]),
+                ("b".into(), &blue[..]),
+                ("c".into(), &red[..]),
+            ],
         )
         .unwrap();
         // 2 columns of 6 px + 3 gaps; 2 rows of 4 px + 3 gaps.

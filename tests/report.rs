@@ -21,7 +21,11 @@ use std::time::{Duration, Instant};
 fn check_page(dir: &Path) -> (String, Vec<(String, Option<(u32, u32)>)>) {
     let path = dir.join("report.html");
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    assert!(text.starts_with("<!DOCTYPE html>\n"), "{}", &text[..40.min(text.len())]);
+    assert!(
+        text.starts_with("<!DOCTYPE html>\n"),
+        "{}",
+        &text[..40.min(text.len())]
+    );
     let opt = roxmltree::ParsingOptions {
         allow_dtd: true,
         ..Default::default()
@@ -30,12 +34,18 @@ fn check_page(dir: &Path) -> (String, Vec<(String, Option<(u32, u32)>)>) {
         .unwrap_or_else(|e| panic!("{}: not well-formed: {e}", path.display()));
     let root = doc.root_element();
     assert_eq!(root.tag_name().name(), "html");
-    assert_eq!(root.tag_name().namespace(), Some("http://www.w3.org/1999/xhtml"));
+    assert_eq!(
+        root.tag_name().namespace(),
+        Some("http://www.w3.org/1999/xhtml")
+    );
     let mut targets = Vec::new();
     let mut ids = BTreeSet::new();
     for n in doc.descendants().filter(|n| n.is_element()) {
         let tag = n.tag_name().name();
-        assert!(!["script", "iframe", "object", "embed", "link"].contains(&tag), "<{tag}> in the page");
+        assert!(
+            !["script", "iframe", "object", "embed", "link"].contains(&tag),
+            "<{tag}> in the page"
+        );
         for a in n.attributes() {
             assert!(!a.name().starts_with("on"), "an event handler {}", a.name());
         }
@@ -52,7 +62,10 @@ fn check_page(dir: &Path) -> (String, Vec<(String, Option<(u32, u32)>)>) {
             }
         }
         if tag == "img" {
-            assert!(n.attribute("alt").is_some_and(|a| !a.is_empty()), "an image without alt");
+            assert!(
+                n.attribute("alt").is_some_and(|a| !a.is_empty()),
+                "an image without alt"
+            );
             assert!(size.is_some(), "an image without its size");
         }
     }
@@ -65,7 +78,11 @@ fn check_page(dir: &Path) -> (String, Vec<(String, Option<(u32, u32)>)>) {
             !t.contains(':') && !t.starts_with('/') && !t.contains(".."),
             "{t}: not a file beside the page"
         );
-        assert!(dir.join(t).is_file(), "{t}: linked, not in {}", dir.display());
+        assert!(
+            dir.join(t).is_file(),
+            "{t}: linked, not in {}",
+            dir.display()
+        );
     }
     (text, targets)
 }
@@ -73,7 +90,10 @@ fn check_page(dir: &Path) -> (String, Vec<(String, Option<(u32, u32)>)>) {
 /// Every SVG the page shows is well-formed SVG of the size the page gives.
 fn check_svgs(dir: &Path, targets: &[(String, Option<(u32, u32)>)]) -> usize {
     let mut n = 0;
-    for (t, size) in targets.iter().filter(|(t, s)| t.ends_with(".svg") && s.is_some()) {
+    for (t, size) in targets
+        .iter()
+        .filter(|(t, s)| t.ends_with(".svg") && s.is_some())
+    {
         let text = std::fs::read_to_string(dir.join(t)).unwrap();
         let doc = roxmltree::Document::parse(&text).unwrap_or_else(|e| panic!("{t}: {e}"));
         let svg = doc.root_element();
@@ -82,8 +102,15 @@ fn check_svgs(dir: &Path, targets: &[(String, Option<(u32, u32)>)]) -> usize {
         assert_eq!(svg.attribute("width"), Some(w.to_string().as_str()), "{t}");
         assert_eq!(svg.attribute("height"), Some(h.to_string().as_str()), "{t}");
         // Text, lines and the font the page's style names.
-        assert!(doc.descendants().any(|e| e.has_tag_name("text")), "{t}: no text");
-        assert!(doc.descendants().any(|e| e.has_tag_name("polyline") || e.has_tag_name("circle")), "{t}: no data");
+        assert!(
+            doc.descendants().any(|e| e.has_tag_name("text")),
+            "{t}: no text"
+        );
+        assert!(
+            doc.descendants()
+                .any(|e| e.has_tag_name("polyline") || e.has_tag_name("circle")),
+            "{t}: no data"
+        );
         n += 1;
     }
     n
@@ -120,27 +147,57 @@ fn make_run() -> PathBuf {
 fn a_run_report_is_well_formed_complete_and_links_only_its_folder() {
     let dir = run_folder();
     let (text, targets) = check_page(&dir);
-    let srcs: BTreeSet<&str> = targets.iter().filter(|t| t.1.is_some()).map(|t| t.0.as_str()).collect();
-    for f in ["preview.png", "contact.png", "adaptation.svg", "white.svg", "clipped.svg", "frame_times.svg"] {
+    let srcs: BTreeSet<&str> = targets
+        .iter()
+        .filter(|t| t.1.is_some())
+        .map(|t| t.0.as_str())
+        .collect();
+    for f in [
+        "preview.png",
+        "contact.png",
+        "adaptation.svg",
+        "white.svg",
+        "clipped.svg",
+        "frame_times.svg",
+    ] {
         assert!(srcs.contains(f), "{f} not shown: {srcs:?}");
     }
     assert_eq!(check_svgs(&dir, &targets), 4);
     let links: BTreeSet<&str> = targets.iter().map(|t| t.0.as_str()).collect();
-    for f in ["stats.csv", "timings.csv", "frame_00000.png", "frame_00000.exr", "frame_00023.exr", "adaptation.png"] {
+    for f in [
+        "stats.csv",
+        "timings.csv",
+        "frame_00000.png",
+        "frame_00000.exr",
+        "frame_00023.exr",
+        "adaptation.png",
+    ] {
         assert!(links.contains(f), "{f} not linked");
     }
     // The scenario's description, from the scenario file itself.
     let ron = std::fs::read_to_string("assets/scenarios/cornell.ron").unwrap();
-    let desc = ron.split("description: \"").nth(1).unwrap().split('"').next().unwrap();
+    let desc = ron
+        .split("description: \"")
+        .nth(1)
+        .unwrap()
+        .split('"')
+        .next()
+        .unwrap();
     assert!(text.contains(desc), "the description is missing");
-    assert!(text.contains("<td>24 (0 to 23)</td>"), "the ticks are missing");
+    assert!(
+        text.contains("<td>24 (0 to 23)</td>"),
+        "the ticks are missing"
+    );
     // The final digests are the last row's of stats.csv.
     let stats = std::fs::read_to_string(dir.join("stats.csv")).unwrap();
     let head: Vec<&str> = stats.lines().next().unwrap().split(',').collect();
     let last: Vec<&str> = stats.lines().last().unwrap().split(',').collect();
     for c in ["sim_digest", "world_digest"] {
         let v = last[head.iter().position(|h| *h == c).unwrap()];
-        assert!(text.contains(&format!("<td>{v}</td>")), "{c} {v} is not in the page");
+        assert!(
+            text.contains(&format!("<td>{v}</td>")),
+            "{c} {v} is not in the page"
+        );
     }
 }
 
@@ -170,7 +227,10 @@ fn a_sweep_report_is_well_formed_and_lists_every_configuration() {
     let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
     for config in ["off", "g16c1i4"] {
         assert!(csv.lines().any(|l| l.starts_with(&format!("{config},"))));
-        assert!(text.contains(&format!("<tr><td>{config}</td>")), "{config} is not in the table");
+        assert!(
+            text.contains(&format!("<tr><td>{config}</td>")),
+            "{config} is not in the table"
+        );
     }
 }
 
@@ -181,7 +241,9 @@ fn run_with_limit(cmd: &mut Command, limit: Duration) -> std::process::ExitStatu
         .stderr(Stdio::null())
         .spawn()
         .unwrap_or_else(|e| {
-            panic!("chromium: {e}: install Debian's chromium (apt-get install chromium; .ci/run does)")
+            panic!(
+                "chromium: {e}: install Debian's chromium (apt-get install chromium; .ci/run does)"
+            )
         });
     let t0 = Instant::now();
     loop {
@@ -225,18 +287,32 @@ fn chromium_renders_the_run_report_with_its_images() {
     );
     assert!(status.success(), "chromium: {status}");
     let img = image::open(&shot).unwrap().to_rgb8();
-    assert_eq!(img.dimensions(), (w, h), "the screenshot is not the window's size");
+    assert_eq!(
+        img.dimensions(),
+        (w, h),
+        "the screenshot is not the window's size"
+    );
     let near = |p: &image::Rgb<u8>, c: [u8; 3], tol: i32| {
         (0..3).all(|k| (p.0[k] as i32 - c[k] as i32).abs() <= tol)
     };
     let colours: BTreeSet<[u8; 3]> = img.pixels().map(|p| p.0).collect();
-    assert!(colours.len() > 100, "a blank page: {} colours", colours.len());
+    assert!(
+        colours.len() > 100,
+        "a blank page: {} colours",
+        colours.len()
+    );
     // The contact sheet (a PNG) is on the page: its dark background, 6 px
     // gaps and caption rows, thousands of pixels (a broken image is an icon
     // and its alt text).
     let dark = img.pixels().filter(|p| near(p, [24, 24, 24], 2)).count();
-    assert!(dark > 5000, "the contact sheet did not load: {dark} dark pixels");
+    assert!(
+        dark > 5000,
+        "the contact sheet did not load: {dark} dark pixels"
+    );
     // The adaptation plot (an SVG) is on the page: its cone line.
     let cone = img.pixels().filter(|p| near(p, [230, 159, 0], 16)).count();
-    assert!(cone > 300, "the plots did not load: {cone} pixels of the cone line");
+    assert!(
+        cone > 300,
+        "the plots did not load: {cone} pixels of the cone line"
+    );
 }

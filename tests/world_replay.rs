@@ -132,7 +132,14 @@ fn a_snapshot_and_resume_equal_the_uninterrupted_run_byte_for_byte() {
     assert_eq!(got, want, "the resumed run's files");
     assert!(got.contains(&"frame_00035.exr".to_owned()));
     for f in &got {
-        if ["timings.csv", "frame_times.png", "frame_times.svg", "report.html"].contains(&f.as_str()) {
+        if [
+            "timings.csv",
+            "frame_times.png",
+            "frame_times.svg",
+            "report.html",
+        ]
+        .contains(&f.as_str())
+        {
             continue; // wall times
         }
         let (x, y) = (

@@ -110,11 +110,7 @@ pub fn adaptation_plot(model: &str, schedule: &Schedule, samples: &[Sample]) -> 
     if steps.last().is_some_and(|s| s.0 < end) {
         stim.push((end, steps[steps.len() - 1].1));
     }
-    samples_plot(
-        &format!("eyelight adapt --model {model}"),
-        &stim,
-        samples,
-    )
+    samples_plot(&format!("eyelight adapt --model {model}"), &stim, samples)
 }
 
 fn write(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {

@@ -119,7 +119,11 @@ mod tests {
         let legend = Rect::at(300, 0, (100, 60));
         let got = place(&pts, &sizes, 3, BOUNDS, &[legend]);
         let placed: Vec<Rect> = got.iter().flatten().copied().collect();
-        assert!(placed.len() >= 2 && placed.len() < pts.len(), "{}", placed.len());
+        assert!(
+            placed.len() >= 2 && placed.len() < pts.len(),
+            "{}",
+            placed.len()
+        );
         for (i, a) in placed.iter().enumerate() {
             assert!(a.inside(&BOUNDS) && !a.overlaps(&legend));
             for b in &placed[i + 1..] {

@@ -17,8 +17,8 @@ use eyelight_adapt::Sample;
 use image::ImageEncoder;
 use plotters::coord::ranged1d::ValueFormatter;
 use plotters::coord::Shift;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use labels::Rect;
 use style::{rgb, FONT};
@@ -200,8 +200,7 @@ pub fn caption(
     let root = raster::Raster::new(&mut big, (width, height)).into_drawing_area();
     for &(x, y, t, c) in texts {
         let ts = text_style(size_px, c);
-        root.draw_text(t, &ts, (x, y))
-            .map_err(|e| anyhow!("{e}"))?;
+        root.draw_text(t, &ts, (x, y)).map_err(|e| anyhow!("{e}"))?;
     }
     root.present().map_err(|e| anyhow!("{e}"))?;
     drop(root);
@@ -213,7 +212,11 @@ pub fn caption(
 /// digits, trailing zeros dropped), `1e-5`-style beyond.
 pub fn tick_label(v: f64) -> String {
     if v == 0.0 || !v.is_finite() {
-        return if v.is_nan() { String::new() } else { "0".into() };
+        return if v.is_nan() {
+            String::new()
+        } else {
+            "0".into()
+        };
     }
     let a = v.abs();
     if !(1e-3..1e5).contains(&a) {
@@ -384,7 +387,9 @@ fn draw<DB: DrawingBackend>(plot: &Plot, root: &DrawingArea<DB, Shift>) -> anyho
         (Some((a, b)), Scale::Log) => decades(a.max(1e-300), b.max(a * 10.0)),
         (Some(r), _) => r,
         (None, s) => auto_range(
-            all().map(|p| p.0).chain(plot.bands.iter().flat_map(|b| [b.x0, b.x1])),
+            all()
+                .map(|p| p.0)
+                .chain(plot.bands.iter().flat_map(|b| [b.x0, b.x1])),
             s,
             false,
         ),
@@ -461,8 +466,11 @@ fn legend<DB: DrawingBackend>(
                 if *dashed {
                     for k in 0..3 {
                         let a = k * 13;
-                        side.draw(&PathElement::new(vec![(a, mid), ((a + 8).min(sw), mid)], st))
-                            .map_err(de)?;
+                        side.draw(&PathElement::new(
+                            vec![(a, mid), ((a + 8).min(sw), mid)],
+                            st,
+                        ))
+                        .map_err(de)?;
                     }
                 } else {
                     side.draw(&PathElement::new(vec![(0, mid), (sw, mid)], st))
@@ -538,7 +546,10 @@ where
     };
     let note = text_style(style::NOTE_PX, style::INK);
     let frame = {
-        let (a, b) = (chart.backend_coord(&(xlo, yhi)), chart.backend_coord(&(xhi, ylo)));
+        let (a, b) = (
+            chart.backend_coord(&(xlo, yhi)),
+            chart.backend_coord(&(xhi, ylo)),
+        );
         Rect {
             x0: a.0.min(b.0),
             y0: a.1.min(b.1),
@@ -562,7 +573,11 @@ where
     }
     // Rules (one legend entry for each set).
     for rules in &plot.rules {
-        for &x in rules.xs.iter().filter(|x| x.is_finite() && (xlo..=xhi).contains(*x)) {
+        for &x in rules
+            .xs
+            .iter()
+            .filter(|x| x.is_finite() && (xlo..=xhi).contains(*x))
+        {
             chart
                 .draw_series(LineSeries::new(
                     [(x, ylo), (x, yhi)],
@@ -650,7 +665,8 @@ where
         for (i, p) in placed.iter().enumerate() {
             match p {
                 Some(r) => {
-                    root.draw_text(&wanted[i].2, &note, (r.x0, r.y0)).map_err(de)?;
+                    root.draw_text(&wanted[i].2, &note, (r.x0, r.y0))
+                        .map_err(de)?;
                     taken.push(*r);
                 }
                 None => {
@@ -670,7 +686,8 @@ where
         let placed = labels::place(&numbered_at, &sizes, mark, frame, &obstacles);
         for (i, p) in placed.iter().enumerate() {
             if let Some(r) = p {
-                root.draw_text(&numbered[i], &note, (r.x0, r.y0)).map_err(de)?;
+                root.draw_text(&numbered[i], &note, (r.x0, r.y0))
+                    .map_err(de)?;
             }
         }
     }
@@ -793,7 +810,9 @@ mod tests {
         assert_eq!(a.len(), 320 * 200 * 3);
         assert!(a.chunks(3).filter(|c| *c == [200, 0, 0]).count() > 100);
         // Text is anti-aliased: grey levels between the ink and the paper.
-        assert!(a.chunks(3).any(|c| c[0] == c[1] && c[1] == c[2] && c[0] > 60 && c[0] < 200));
+        assert!(a
+            .chunks(3)
+            .any(|c| c[0] == c[1] && c[1] == c[2] && c[0] > 60 && c[0] < 200));
         let svg = p.svg().unwrap();
         assert!(svg.starts_with("<svg") && svg.contains("x (s)") && svg.contains("#C80000"));
     }

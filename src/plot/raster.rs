@@ -123,8 +123,12 @@ impl<'a> DrawingBackend for Raster<'a> {
         color: BackendColor,
     ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
         let k = K as i32;
-        self.inner
-            .draw_rect((p.0 * k, p.1 * k), (p.0 * k + k - 1, p.1 * k + k - 1), &color, true)
+        self.inner.draw_rect(
+            (p.0 * k, p.1 * k),
+            (p.0 * k + k - 1, p.1 * k + k - 1),
+            &color,
+            true,
+        )
     }
 
     fn draw_line<S: BackendStyle>(
@@ -169,7 +173,12 @@ impl<'a> DrawingBackend for Raster<'a> {
             )
         } else {
             let (a, b) = (ul, br);
-            for (p, q) in [(a, (b.0, a.1)), ((b.0, a.1), b), (b, (a.0, b.1)), ((a.0, b.1), a)] {
+            for (p, q) in [
+                (a, (b.0, a.1)),
+                ((b.0, a.1), b),
+                (b, (a.0, b.1)),
+                ((a.0, b.1), a),
+            ] {
                 self.draw_line(p, q, style)?;
             }
             Ok(())

@@ -75,7 +75,15 @@ impl Page {
 
     /// A picture of `w × h` pixels with its caption; `also` links further
     /// files (name, what).
-    pub fn figure(&mut self, src: &str, w: u32, h: u32, alt: &str, caption: &str, also: &[(&str, &str)]) {
+    pub fn figure(
+        &mut self,
+        src: &str,
+        w: u32,
+        h: u32,
+        alt: &str,
+        caption: &str,
+        also: &[(&str, &str)],
+    ) {
         let mut links = String::new();
         for (f, what) in also {
             let _ = write!(links, " <a href=\"{}\">{}</a>", esc(f), esc(what));
@@ -193,7 +201,10 @@ mod tests {
 
     #[test]
     fn escaping_covers_markup_and_quotes() {
-        assert_eq!(esc("a<b & \"c\" 'd'>"), "a&lt;b &amp; &quot;c&quot; &#39;d&#39;&gt;");
+        assert_eq!(
+            esc("a<b & \"c\" 'd'>"),
+            "a&lt;b &amp; &quot;c&quot; &#39;d&#39;&gt;"
+        );
     }
 
     #[test]

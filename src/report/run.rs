@@ -116,7 +116,13 @@ pub fn plots(r: &RunReport) -> Vec<(&'static str, Plot, String)> {
     let s = csv_columns(
         r.stats_csv,
         &[
-            "time_s", "white_x", "white_y", "estimate_x", "estimate_y", "clipped", "crushed",
+            "time_s",
+            "white_x",
+            "white_y",
+            "estimate_x",
+            "estimate_y",
+            "clipped",
+            "crushed",
         ],
     );
     let t: Vec<f64> = s[0].iter().map(|v| v * 1e9 / unit).collect();
@@ -153,9 +159,20 @@ pub fn plots(r: &RunReport) -> Vec<(&'static str, Plot, String)> {
     );
     c.series = vec![
         line("clipped (every channel ≥ 254)", pal[3], false, &s[5], 100.0),
-        line("crushed (every channel ≤ 1, visible)", pal[4], true, &s[6], 100.0),
+        line(
+            "crushed (every channel ≤ 1, visible)",
+            pal[4],
+            true,
+            &s[6],
+            100.0,
+        ),
     ];
-    let top = s[5].iter().chain(&s[6]).copied().filter(|v| v.is_finite()).fold(0.0, f64::max);
+    let top = s[5]
+        .iter()
+        .chain(&s[6])
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max);
     c.y_range = Some((0.0, (top * 110.0).max(1.0)));
     c.rules = rules;
     out.push((
@@ -166,7 +183,10 @@ pub fn plots(r: &RunReport) -> Vec<(&'static str, Plot, String)> {
             .to_owned(),
     ));
 
-    let tm = csv_columns(r.timings_csv, &["tick", "render_ms", "measure_ms", "display_ms"]);
+    let tm = csv_columns(
+        r.timings_csv,
+        &["tick", "render_ms", "measure_ms", "display_ms"],
+    );
     let mut f = Plot::new(
         &format!("{name}: wall time per tick"),
         "tick",
@@ -190,7 +210,11 @@ pub fn plots(r: &RunReport) -> Vec<(&'static str, Plot, String)> {
             label: label.into(),
             color,
             dashed: false,
-            points: tm[0].iter().zip(&tm[k + 1]).map(|(&a, &b)| (a, b)).collect(),
+            points: tm[0]
+                .iter()
+                .zip(&tm[k + 1])
+                .map(|(&a, &b)| (a, b))
+                .collect(),
         });
     }
     out.push((
@@ -222,7 +246,9 @@ fn time_s(t_ns: u64) -> String {
 
 fn png_size(path: &Path) -> Option<(u32, u32)> {
     let bytes = std::fs::read(path).ok()?;
-    let d = png::Decoder::new(std::io::Cursor::new(bytes)).read_info().ok()?;
+    let d = png::Decoder::new(std::io::Cursor::new(bytes))
+        .read_info()
+        .ok()?;
     let i = d.info();
     Some((i.width, i.height))
 }
@@ -270,7 +296,10 @@ fn html(r: &RunReport, plots: &[(&'static str, Plot, String)]) -> String {
             p.height,
             &p.title,
             caption,
-            &[(&format!("{stem}.png"), "PNG"), (&format!("{stem}.svg"), "SVG")],
+            &[
+                (&format!("{stem}.png"), "PNG"),
+                (&format!("{stem}.svg"), "SVG"),
+            ],
         );
     }
     pg.h2("run", "The run");
@@ -283,13 +312,20 @@ fn html(r: &RunReport, plots: &[(&'static str, Plot, String)]) -> String {
             format!("{} (0 to {})", r.ticks, r.ticks.saturating_sub(1)),
         ),
         ("step", format!("{} ns", r.step_ns)),
-        ("simulated time of the last tick", format!("{} s", time_s(r.last_t_ns))),
+        (
+            "simulated time of the last tick",
+            format!("{} s", time_s(r.last_t_ns)),
+        ),
         ("frame size", format!("{}×{} pixels", r.width, r.height)),
-        ("frames written", format!("every {} ticks and the last", r.every)),
+        (
+            "frames written",
+            format!("every {} ticks and the last", r.every),
+        ),
         ("renderer", format!("{} ({})", r.renderer, r.adapter)),
         (
             "GI settings",
-            r.gi.clone().unwrap_or_else(|| "none (no indirect light)".into()),
+            r.gi.clone()
+                .unwrap_or_else(|| "none (no indirect light)".into()),
         ),
         ("final simulation digest", format!("{:016x}", r.sim_digest)),
         ("final world digest", format!("{:016x}", r.world_digest)),
@@ -299,10 +335,7 @@ fn html(r: &RunReport, plots: &[(&'static str, Plot, String)]) -> String {
         ("median display time per tick", format!("{} ms", ms(2))),
     ];
     if let Some((tick, snap)) = &r.resumed {
-        facts.push((
-            "resumed",
-            format!("at tick {tick} from {}", snap.display()),
-        ));
+        facts.push(("resumed", format!("at tick {tick} from {}", snap.display())));
     }
     pg.facts(&facts);
     pg.h2("settings", "Scenario settings");
@@ -310,7 +343,10 @@ fn html(r: &RunReport, plots: &[(&'static str, Plot, String)]) -> String {
     let mut rows = vec![
         ("scene", sc.scene.display().to_string()),
         ("duration", format!("{} s", time_s(sc.duration.0))),
-        ("resolution (scenario)", format!("{}×{}", sc.resolution.width, sc.resolution.height)),
+        (
+            "resolution (scenario)",
+            format!("{}×{}", sc.resolution.width, sc.resolution.height),
+        ),
         (
             "camera cuts",
             if sc.cuts.times().is_empty() {

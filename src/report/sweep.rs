@@ -24,9 +24,9 @@ pub fn front_plot(input: &str, points: &[(String, f64, f64)], front: &[usize], f
         .filter(|i| !front.contains(i))
         .map(|i| all[i])
         .collect();
-    let (x0, x1) = all
-        .iter()
-        .fold((f64::INFINITY, 0.0f64), |(a, b), p| (a.min(p.0), b.max(p.0)));
+    let (x0, x1) = all.iter().fold((f64::INFINITY, 0.0f64), |(a, b), p| {
+        (a.min(p.0), b.max(p.0))
+    });
     let mut plot = Plot::new(
         &format!("eyelight sweep {input}: time against error"),
         "time per frame, minimum (ms, log scale)",
