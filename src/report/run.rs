@@ -141,8 +141,8 @@ pub fn plots(r: &RunReport) -> Vec<(&'static str, Plot, String)> {
     w.series = vec![
         line("displayed white x", pal[3], false, &s[1], 1.0),
         line("displayed white y", pal[4], false, &s[2], 1.0),
-        line("estimate x", pal[3], true, &s[3], 1.0),
-        line("estimate y", pal[4], true, &s[4], 1.0),
+        line("estimate x", pal[0], true, &s[3], 1.0),
+        line("estimate y", pal[1], true, &s[4], 1.0),
     ];
     w.rules = rules.clone();
     out.push((
