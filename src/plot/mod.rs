@@ -532,12 +532,12 @@ where
     let (ylo, yhi) = (r.y0.min(r.y1), r.y0.max(r.y1));
     let (xlo, xhi) = (r.x0.min(r.x1), r.x0.max(r.x1));
     let clamp = |(x, y): (f64, f64)| -> (f64, f64) {
-        let y = if plot.y_scale == Scale::Log && !(y > 0.0) {
+        let y = if plot.y_scale == Scale::Log && (y.is_nan() || y <= 0.0) {
             ylo
         } else {
             y
         };
-        let x = if plot.x_scale == Scale::Log && !(x > 0.0) {
+        let x = if plot.x_scale == Scale::Log && (x.is_nan() || x <= 0.0) {
             xlo
         } else {
             x
