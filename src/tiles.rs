@@ -95,8 +95,8 @@ mod tests {
 
     #[test]
     fn tiles_sit_in_their_grid_cells() {
-        let red = vec![[255, 0, 0]; 6];
-        let blue = vec![[0, 0, 255]; 6];
+        let red = [[255, 0, 0]; 6];
+        let blue = [[0, 0, 255]; 6];
         let layout = Layout {
             width: 3,
             height: 2,

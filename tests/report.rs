@@ -17,8 +17,11 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-/// The parsed page's `src` and `href` targets, after the strict checks.
-fn check_page(dir: &Path) -> (String, Vec<(String, Option<(u32, u32)>)>) {
+/// A page's `src` and `href` targets, with an image's width and height.
+type Targets = Vec<(String, Option<(u32, u32)>)>;
+
+/// The page's text and its targets, after the strict checks.
+fn check_page(dir: &Path) -> (String, Targets) {
     let path = dir.join("report.html");
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     assert!(
