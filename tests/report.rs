@@ -91,7 +91,8 @@ fn check_page(dir: &Path) -> (String, Targets) {
 }
 
 /// Every SVG the page shows is well-formed SVG of the size the page gives.
-fn check_svgs(dir: &Path, targets: &[(String, Option<(u32, u32)>)]) -> usize {
+/// (With `data`: each draws a line or a mark.)
+fn check_svgs(dir: &Path, targets: &[(String, Option<(u32, u32)>)], data: bool) -> usize {
     let mut n = 0;
     for (t, size) in targets
         .iter()
@@ -110,8 +111,10 @@ fn check_svgs(dir: &Path, targets: &[(String, Option<(u32, u32)>)]) -> usize {
             "{t}: no text"
         );
         assert!(
-            doc.descendants()
-                .any(|e| e.has_tag_name("polyline") || e.has_tag_name("circle")),
+            !data
+                || doc
+                    .descendants()
+                    .any(|e| e.has_tag_name("polyline") || e.has_tag_name("circle")),
             "{t}: no data"
         );
         n += 1;
@@ -165,7 +168,7 @@ fn a_run_report_is_well_formed_complete_and_links_only_its_folder() {
     ] {
         assert!(srcs.contains(f), "{f} not shown: {srcs:?}");
     }
-    assert_eq!(check_svgs(&dir, &targets), 4);
+    assert_eq!(check_svgs(&dir, &targets, true), 4);
     let links: BTreeSet<&str> = targets.iter().map(|t| t.0.as_str()).collect();
     for f in [
         "stats.csv",
@@ -205,6 +208,26 @@ fn a_run_report_is_well_formed_complete_and_links_only_its_folder() {
 }
 
 #[test]
+fn a_one_tick_run_has_its_plots_and_report_too() {
+    let out = common::tmp("report", "one-tick");
+    let o = common::eyelight(&[
+        "run",
+        "assets/scenarios/cornell.ron",
+        "--renderer",
+        "flat",
+        "--size",
+        "16x9",
+        "--ticks",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (_, targets) = check_page(&out);
+    assert_eq!(check_svgs(&out, &targets, false), 4);
+}
+
+#[test]
 fn a_sweep_report_is_well_formed_and_lists_every_configuration() {
     let dir = common::tmp("report", "sweep");
     let o = common::eyelight(&[
@@ -223,7 +246,7 @@ fn a_sweep_report_is_well_formed_and_lists_every_configuration() {
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let (text, targets) = check_page(&dir);
-    assert_eq!(check_svgs(&dir, &targets), 1);
+    assert_eq!(check_svgs(&dir, &targets, true), 1);
     for f in ["sweep.csv", "sweep.md", "sweep.png"] {
         assert!(targets.iter().any(|t| t.0 == f), "{f} not linked");
     }

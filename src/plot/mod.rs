@@ -259,7 +259,7 @@ fn auto_range(values: impl Iterator<Item = f64>, scale: Scale, pad: bool) -> (f6
         Scale::Linear => {
             if !lo.is_finite() {
                 (0.0, 1.0)
-            } else if hi - lo < 1e-12 * lo.abs().max(1e-300) {
+            } else if hi - lo <= 1e-12 * lo.abs().max(hi.abs()) {
                 (lo - 0.5 * lo.abs().max(1.0), hi + 0.5 * hi.abs().max(1.0))
             } else if pad {
                 let p = 0.05 * (hi - lo);
@@ -778,6 +778,25 @@ mod tests {
         assert_eq!(light.len(), 28);
         let (bold, _) = log_ticks(1.0, 100.0);
         assert_eq!(bold, vec![1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0]);
+    }
+
+    #[test]
+    fn a_single_point_gets_a_range_around_it() {
+        assert_eq!(
+            auto_range([0.0].into_iter(), Scale::Linear, true),
+            (-0.5, 0.5)
+        );
+        assert_eq!(
+            auto_range([4.0, 4.0].into_iter(), Scale::Linear, true),
+            (2.0, 6.0)
+        );
+        assert_eq!(
+            auto_range([-1.0, 5.0].into_iter(), Scale::Log, true),
+            (1.0, 10.0)
+        );
+        let mut p = sine();
+        p.series[0].points.truncate(1);
+        assert_eq!(p.pixels().unwrap().len(), 320 * 200 * 3);
     }
 
     #[test]
