@@ -8,6 +8,8 @@ pub mod cli;
 pub mod partial;
 pub mod plot;
 pub mod preview;
+pub mod report;
+pub mod tiles;
 
 pub use eyelight_world as world;
 pub use eyelight_world::{lpv_auto, reference, renderer};

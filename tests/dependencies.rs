@@ -290,6 +290,7 @@ const GRAPH: &[Crate] = &[
             "eyelight-reference",
             "eyelight-lpv",
             "eyelight-world",
+            "ab_glyph",
             "anyhow",
             "bevy_ecs",
             "bytemuck",
@@ -298,11 +299,13 @@ const GRAPH: &[Crate] = &[
             "image",
             "indicatif",
             "png",
+            "plotters",
+            "plotters-backend",
             "rayon",
             "serde",
             "serde_json",
         ],
-        dev: &["criterion", "proptest"],
+        dev: &["criterion", "proptest", "roxmltree"],
     },
 ];
 
