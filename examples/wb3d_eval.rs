@@ -501,7 +501,15 @@ fn walk(
         .map(EstimatorName::new)
         .transpose()
         .map_err(anyhow::Error::msg)?;
-    wb.mask_emitters = masked;
+    // Only the image-space estimators read `mask_emitters`; the scenario
+    // refuses a setting that nothing reads, so the others keep the default.
+    let renders = matches!(
+        estimator,
+        None | Some("eye-lpv" | "eye-cube" | "surface-irradiance")
+    );
+    if !renders {
+        wb.mask_emitters = masked;
+    }
     wb.order = OrderName::new(order).map_err(anyhow::Error::msg)?;
     let mut w = Walkthrough::new(
         sc,

@@ -16,7 +16,7 @@ use eyelight_scene::scenario::Scenario;
 
 use super::{csv_columns, esc, median, Page};
 use crate::plot::{self, Plot, Rules, Scale, Series};
-use crate::world::visual::{self, PlotSample};
+use crate::world::visual::PlotSample;
 
 /// What the report says of a run.
 pub struct RunReport<'a> {

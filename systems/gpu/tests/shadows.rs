@@ -68,11 +68,7 @@ fn camera() -> Camera {
 }
 
 /// The first surface the ray through pixel (x, y) meets: the occluder
-/// (None: the test skips it) or the plane (Some(point)).
-fn plane_hit(cam: &Camera, x: u32, y: u32) -> Option<Vec3> {
-    plane_hit_on(cam, x, y, GROUND)
-}
-
+/// (None: the test skips it) or the plane `ground` m half-wide (Some(point)).
 fn plane_hit_on(cam: &Camera, x: u32, y: u32, ground: f32) -> Option<Vec3> {
     let (f, s, u) = cam.basis();
     let t = (0.5 * cam.fov_y).tan();

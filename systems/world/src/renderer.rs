@@ -745,7 +745,7 @@ pub fn scenario_gi(
     let start = scenario.camera_at(0, scene).position;
     let ticks = scenario.ticks();
     let step = scenario.clock().step_ns;
-    let n = ticks.min(WALK_PROBES).max(1);
+    let n = ticks.clamp(1, WALK_PROBES);
     let cameras: Vec<Vec3> = (0..=n)
         .map(|k| {
             let tick = k * ticks / n;
