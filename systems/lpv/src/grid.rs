@@ -132,7 +132,7 @@ impl LpvConfig {
 
     /// [`Self::fitted_cell_size`], made finer where the camera stands in a smaller space: with
     /// `surroundings` = `R` the reach of that space (m; the farthest of the nearest surfaces
-    /// around the camera, `eyelight_scene::probe::surroundings`), the coarsest cascade's
+    /// around the camera, `eyelight_world::probe::surroundings`), the coarsest cascade's
     /// interior, `(N/2 − 3/2 − b)·2^(C−1)` finest cells from the camera, is made to hold `2R`
     /// (so the cascade below it holds the space itself):
     ///

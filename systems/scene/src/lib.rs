@@ -8,8 +8,6 @@
 //! - [`load_gltf`]: a bounded, panic-free glTF loader returning the scene
 //!   and the warnings for what it ignored.
 //! - [`build`]: the procedural scenes, [`write::to_gltf`] their files.
-//! - [`probe`]: distances from a point to the nearest surfaces (the size
-//!   of the space a camera stands in).
 //! - [`scenario`]: the RON scenario format ([`Scenario`]) and its sampling
 //!   at integer-nanosecond times.
 //!
@@ -22,7 +20,6 @@ pub mod error;
 pub mod light_color;
 pub mod load;
 pub mod model;
-pub mod probe;
 pub mod scenario;
 pub mod write;
 

@@ -17,6 +17,7 @@ pub mod components;
 pub mod digest;
 pub mod flat;
 pub mod lpv_auto;
+pub mod probe;
 pub mod reference;
 pub mod renderer;
 pub mod resources;

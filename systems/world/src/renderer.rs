@@ -678,7 +678,7 @@ pub fn vpl_warning(report: &FrameReport) -> Option<String> {
 
 /// `gi` with its finest LPV cell fitted to `scene` seen from `camera` (m):
 /// `eyelight_lpv::LpvConfig::fitted_cell_size_near` over the scene's bounds
-/// and the camera's surroundings (`eyelight_scene::probe::surroundings`; the
+/// and the camera's surroundings ([`crate::probe::surroundings`]; the
 /// rules and why are there). `None` stays `None`; a scene without geometry
 /// keeps the configured size. What `eyelight render` (unless
 /// `--lpv-cell-size` is given), the sweep and [`GpuRenderer::new`] use, so
@@ -711,9 +711,10 @@ pub fn fit_to_walk(
         .config
         .fitted_cell_size(b.min, b.max, start)
         .context("fitting the LPV cells to the scene")?;
+    let bvh = eyelight_reference::bvh::Bvh::new(eyelight_reference::geometry::triangles(scene));
     let mut s = 0.0f32;
     for &c in cameras {
-        let near = eyelight_scene::probe::surroundings(scene, c);
+        let near = crate::probe::surroundings(&bvh, c);
         let sc = g
             .config
             .fitted_cell_size_near(b.min, b.max, start, near)
