@@ -15,7 +15,7 @@ use std::process::ExitCode;
 use anyhow::bail;
 use clap::Args;
 
-use crate::cli::reference::write;
+use crate::cli::reference::write_frames;
 use crate::partial::{read, read_header, Header};
 use eyelight_reference::Accumulation;
 
@@ -147,16 +147,13 @@ pub fn run(args: &MergeArgs) -> anyhow::Result<ExitCode> {
         );
         return Ok(ExitCode::SUCCESS);
     }
-    write(&args.out, w, hgt, acc.mean())?;
-    let mut outputs = vec![args.out.display().to_string()];
-    if let Some(p) = &args.indirect {
-        write(p, w, hgt, acc.indirect())?;
-        outputs.push(p.display().to_string());
-    }
-    if let Some(p) = &args.variance {
-        write(p, w, hgt, acc.variance())?;
-        outputs.push(p.display().to_string());
-    }
+    let outputs = write_frames(
+        &acc,
+        (w, hgt),
+        &args.out,
+        args.indirect.as_deref(),
+        args.variance.as_deref(),
+    )?;
     let noise = acc.noise();
     println!(
         "{}: {w}×{hgt}, {}, {} spp from {} part(s); mean {:.4} cd/m², its relative standard error {:.2e}, \

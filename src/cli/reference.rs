@@ -120,6 +120,29 @@ fn frame(args: &ReferenceArgs) -> anyhow::Result<(Scene, FrameInputs, String)> {
     }
 }
 
+/// Writes `acc`'s mean frame to `out` and, where asked, its indirect term and
+/// the variance of its mean; returns the paths written, in that order. What
+/// `eyelight reference` and `eyelight merge` write from their sums.
+pub(crate) fn write_frames(
+    acc: &eyelight_reference::Accumulation,
+    (w, h): (u32, u32),
+    out: &Path,
+    indirect: Option<&Path>,
+    variance: Option<&Path>,
+) -> anyhow::Result<Vec<String>> {
+    write(out, w, h, acc.mean())?;
+    let mut outputs = vec![out.display().to_string()];
+    if let Some(p) = indirect {
+        write(p, w, h, acc.indirect())?;
+        outputs.push(p.display().to_string());
+    }
+    if let Some(p) = variance {
+        write(p, w, h, acc.variance())?;
+        outputs.push(p.display().to_string());
+    }
+    Ok(outputs)
+}
+
 pub(crate) fn write(path: &Path, w: u32, h: u32, pixels: Vec<[f32; 3]>) -> anyhow::Result<()> {
     let mut img = HdrImage::from_pixels(w, h, pixels);
     img.calibration = Calibration::Absolute;
@@ -224,16 +247,13 @@ pub fn run(args: &ReferenceArgs) -> anyhow::Result<ExitCode> {
         );
         return Ok(ExitCode::SUCCESS);
     }
-    write(&args.out, w, h, r.mean())?;
-    let mut outputs = vec![args.out.display().to_string()];
-    if let Some(p) = &args.indirect {
-        write(p, w, h, r.indirect())?;
-        outputs.push(p.display().to_string());
-    }
-    if let Some(p) = &args.variance {
-        write(p, w, h, r.variance())?;
-        outputs.push(p.display().to_string());
-    }
+    let outputs = write_frames(
+        r.accumulation(),
+        (w, h),
+        &args.out,
+        args.indirect.as_deref(),
+        args.variance.as_deref(),
+    )?;
     let noise = r.noise();
     println!(
         "{}: {w}×{h}, {which}, {} spp, {}, {} triangles, {} lights; {:.1} s \
