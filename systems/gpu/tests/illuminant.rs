@@ -747,6 +747,12 @@ fn frame_report_carries_per_stage_gpu_times_and_zero_for_skipped_stages() {
     assert_eq!(second.gpu.measured, timed, "{:?}", second.gpu);
     assert_eq!((first.lpv_runs, second.lpv_skips), (1, 1));
     if !timed {
+        // Lavapipe, CI's adapter, has timestamps between passes: in CI their absence is a
+        // failure, never a pass with the timing part left out.
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "the adapter has no timestamp queries between passes (CI runs lavapipe, which has them)"
+        );
         assert_eq!(first.gpu.total_ns(), 0);
         return;
     }
