@@ -413,3 +413,151 @@ fn gpu_gives_the_cpu_frames_and_state_and_refuses_what_it_lacks() {
         "{msg}"
     );
 }
+
+/// [`lit_frame`] stored premultiplied with a coverage that runs from 0
+/// (pure emission: the stored RGB is kept) through edges to 1.
+fn lit_frame_with_alpha(name: &str, light: [f32; 3]) -> String {
+    use eyelight_hdr::{read_image, write_image, ReadOptions, WriteOptions};
+    let plain = lit_frame(&format!("plain-{name}"), light);
+    let mut img = read_image(std::path::Path::new(&plain), &ReadOptions::default()).unwrap();
+    let w = img.width;
+    let alpha: Vec<f32> = (0..img.pixels.len() as u32)
+        .map(|i| [0.0f32, 0.1, 0.5, 1.0, 1.0, 1.0][((i % w) / 8) as usize % 6])
+        .collect();
+    for (p, &a) in img.pixels.iter_mut().zip(&alpha) {
+        if a > 0.0 {
+            *p = p.map(|c| c * a);
+        }
+    }
+    img.alpha = Some(alpha);
+    let path = common::tmp("cli-sequence", name);
+    write_image(&path, &img, WriteOptions::default()).unwrap();
+    path.to_str().unwrap().to_owned()
+}
+
+#[test]
+fn gpu_maps_frames_with_alpha_as_the_cpu_does() {
+    // Premultiplied frames: the CPU maps the straight colour and
+    // premultiplies again (Pipeline::run_premultiplied); `--gpu` must give
+    // the same frames and state, a global and a local operator, with a
+    // temporal white balance.
+    let warm = lit_frame_with_alpha("warm-alpha.exr", [12.0, 9.0, 4.0]);
+    let cool = lit_frame_with_alpha("cool-alpha.exr", [300.0, 400.0, 600.0]);
+    let held = format!("{cool}@3");
+    for (k, op) in ["reinhard", "reinhard-local"].iter().enumerate() {
+        let [cpu, gpu] =
+            ["cpu", "gpu"].map(|n| common::tmp("cli-sequence", &format!("alpha-{n}-{k}")));
+        for (dir, gpu_flag) in [(&cpu, false), (&gpu, true)] {
+            let mut args = vec![
+                "sequence",
+                &warm,
+                &held,
+                "--hz",
+                "10",
+                "--exr",
+                "--op",
+                op,
+                "--model",
+                "exponential",
+                "--balance",
+                "grey-world",
+                "--out",
+                dir.to_str().unwrap(),
+            ];
+            if gpu_flag {
+                args.push("--gpu");
+            }
+            let o = common::eyelight(&args);
+            assert!(
+                o.status.success(),
+                "{args:?}: {}",
+                String::from_utf8_lossy(&o.stderr)
+            );
+        }
+        let (a, b) = (state_numbers(&cpu), state_numbers(&gpu));
+        assert_eq!(a.len(), 4);
+        for (ra, rb) in a.iter().zip(&b) {
+            for (x, y) in ra.iter().zip(rb) {
+                let tol = 1e-5 * x.abs().max(y.abs()) + 2e-6;
+                assert!((x - y).abs() <= tol, "{op}: {ra:?} vs {rb:?}");
+            }
+        }
+        // The GPU visual system's stated tolerances: 1e-4 for the global
+        // operators, 1e-3 for the local ones (systems/gpu-visual/tests).
+        let tol = if k == 0 { 1e-4 } else { 1e-3 };
+        for f in 0..4 {
+            let name = format!("frame_{f:05}.exr");
+            let read = |d: &std::path::Path| {
+                eyelight_hdr::read_image(&d.join(&name), &eyelight_hdr::ReadOptions::default())
+                    .unwrap()
+            };
+            let (c, g) = (read(&cpu), read(&gpu));
+            let worst = c
+                .pixels
+                .iter()
+                .zip(&g.pixels)
+                .flat_map(|(p, q)| (0..3).map(move |i| (p[i] - q[i]).abs()))
+                .fold(0.0f32, f32::max);
+            assert!(
+                worst <= tol,
+                "{op} {name}: max abs display difference {worst}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_frame_with_alpha_is_metered_as_its_surface() {
+    // One grey surface of 50 cd/m² stored premultiplied at coverage 1, 0.5
+    // and 0.1 (rows): its straight colour is 50 cd/m² everywhere, so the
+    // stimulus is 50 cd/m² (not the coverage-weighted 26.7), on the CPU
+    // and with `--gpu`; the display is premultiplied by it again.
+    use eyelight_hdr::{write_image, HdrImage, WriteOptions};
+    let (w, h) = (12u32, 9u32);
+    let alpha: Vec<f32> = (0..w * h)
+        .map(|i| [1.0, 0.5, 0.1][(i / w / 3) as usize])
+        .collect();
+    let mut img = HdrImage::from_pixels(w, h, alpha.iter().map(|&a| [50.0 * a; 3]).collect());
+    img.alpha = Some(alpha.clone());
+    let input = common::tmp("cli-sequence", "surface-alpha.exr");
+    write_image(&input, &img, WriteOptions::default()).unwrap();
+    for gpu in [false, true] {
+        let dir = common::tmp("cli-sequence", &format!("surface-alpha-{gpu}"));
+        let mut args = vec![
+            "sequence",
+            input.to_str().unwrap(),
+            "--hz",
+            "10",
+            "--exr",
+            "--op",
+            "reinhard",
+            "--model",
+            "exponential",
+            "--out",
+            dir.to_str().unwrap(),
+        ];
+        if gpu {
+            args.push("--gpu");
+        }
+        let o = common::eyelight(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let rows = state_numbers(&dir);
+        let stimulus = rows[0][1];
+        assert!(
+            (stimulus - 50.0).abs() < 50.0 * 1e-4,
+            "gpu {gpu}: stimulus {stimulus}"
+        );
+        let out = eyelight_hdr::read_image(
+            &dir.join("frame_00000.exr"),
+            &eyelight_hdr::ReadOptions::default(),
+        )
+        .unwrap();
+        // The frames are the result over black: no alpha channel, the
+        // surface's one display value times its coverage.
+        assert!(out.alpha.is_none(), "gpu {gpu}");
+        let full = out.pixels[0][1];
+        for (p, &a) in out.pixels.iter().zip(&alpha) {
+            assert!((p[1] - full * a).abs() < 1e-5, "gpu {gpu}, A {a}: {p:?}");
+        }
+    }
+}

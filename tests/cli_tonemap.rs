@@ -138,25 +138,33 @@ fn a_semi_transparent_edge_is_tone_mapped_as_its_surface() {
     let mut img = HdrImage::from_pixels(3, 1, alpha.iter().map(|&a| [50.0 * a; 3]).collect());
     img.alpha = Some(alpha.clone());
     let input = common::tmp("cli-tonemap", "edge.exr");
-    let output = common::tmp("cli-tonemap", "edge-out.exr");
     write_image(&input, &img, WriteOptions::default()).unwrap();
-    let o = common::eyelight(&[
-        "tonemap",
-        input.to_str().unwrap(),
-        output.to_str().unwrap(),
-        "--op",
-        "reinhard",
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let out = read_image(&output, &ReadOptions::default()).unwrap();
-    assert_eq!(out.alpha.as_deref(), Some(&alpha[..]));
-    let ld = 0.18 / 1.18;
-    for (p, &a) in out.pixels.iter().zip(&alpha) {
-        let want = ld * a as f64;
-        assert!(
-            p.iter().all(|&c| (c as f64 - want).abs() < 1e-4),
-            "A {a}: {p:?}, want {want}"
-        );
+    // The CPU pipeline and the GPU passes (`--gpu`), against the same
+    // closed form.
+    for gpu in [false, true] {
+        let output = common::tmp("cli-tonemap", &format!("edge-out-{gpu}.exr"));
+        let mut args = vec![
+            "tonemap",
+            input.to_str().unwrap(),
+            output.to_str().unwrap(),
+            "--op",
+            "reinhard",
+        ];
+        if gpu {
+            args.push("--gpu");
+        }
+        let o = common::eyelight(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let out = read_image(&output, &ReadOptions::default()).unwrap();
+        assert_eq!(out.alpha.as_deref(), Some(&alpha[..]));
+        let ld = 0.18 / 1.18;
+        for (p, &a) in out.pixels.iter().zip(&alpha) {
+            let want = ld * a as f64;
+            assert!(
+                p.iter().all(|&c| (c as f64 - want).abs() < 1e-4),
+                "gpu {gpu}, A {a}: {p:?}, want {want}"
+            );
+        }
     }
 }
 
@@ -182,6 +190,26 @@ fn synthetic_input() -> std::path::PathBuf {
         WriteOptions::default(),
     )
     .unwrap();
+    path
+}
+
+/// [`synthetic_input`] stored premultiplied, with a coverage that runs from
+/// 0 to 1 in steps along y.
+fn synthetic_input_with_alpha() -> std::path::PathBuf {
+    use eyelight_hdr::{read_image, write_image, ReadOptions, WriteOptions};
+    let mut img = read_image(&synthetic_input(), &ReadOptions::default()).unwrap();
+    let w = img.width;
+    let alpha: Vec<f32> = (0..img.pixels.len() as u32)
+        .map(|i| [0.0f32, 0.1, 0.5, 1.0][((i / w) / 6) as usize % 4])
+        .collect();
+    for (p, &a) in img.pixels.iter_mut().zip(&alpha) {
+        if a > 0.0 {
+            *p = p.map(|c| c * a);
+        }
+    }
+    img.alpha = Some(alpha);
+    let path = common::tmp("cli-tonemap", "synthetic-alpha.exr");
+    write_image(&path, &img, WriteOptions::default()).unwrap();
     path
 }
 
@@ -439,11 +467,20 @@ fn gpu_gives_the_cpu_display_values_for_every_operator() {
         "--exposure",
         "1.5",
     ]);
-    for (k, case) in cases.iter().enumerate() {
-        let cpu = tonemap_pixels(&input, &format!("gpu-cpu-{k}.exr"), case);
+    // The same frame stored premultiplied with coverage from 0 (pure
+    // emission, kept as stored) to 1: the straight colour is mapped and
+    // premultiplied again on both paths.
+    let with_alpha = synthetic_input_with_alpha();
+    let inputs = [(&input, ""), (&with_alpha, "alpha-")];
+    for ((k, case), (input, tag)) in cases
+        .iter()
+        .enumerate()
+        .flat_map(|c| inputs.iter().map(move |i| (c, *i)))
+    {
+        let cpu = tonemap_pixels(input, &format!("gpu-cpu-{tag}{k}.exr"), case);
         let mut g = case.clone();
         g.push("--gpu");
-        let gpu = tonemap_pixels(&input, &format!("gpu-gpu-{k}.exr"), &g);
+        let gpu = tonemap_pixels(input, &format!("gpu-gpu-{tag}{k}.exr"), &g);
         let worst = cpu
             .iter()
             .zip(&gpu)
@@ -453,7 +490,10 @@ fn gpu_gives_the_cpu_display_values_for_every_operator() {
         // (systems/gpu-visual/tests/visual_local.rs), the global ones' 1e-4.
         let local = eyelight_gpu_visual::LOCAL_OPERATORS.contains(&case[1]);
         let tol = if local { 1e-3 } else { 1e-4 };
-        assert!(worst <= tol, "{case:?}: max abs display difference {worst}");
+        assert!(
+            worst <= tol,
+            "{tag}{case:?}: max abs display difference {worst}"
+        );
     }
     // Every operator runs on the GPU, except the walkthrough's display
     // model `photographic`, which the world's eye runs on the CPU (its GPU

@@ -196,12 +196,6 @@ pub fn run(args: &SequenceArgs) -> anyhow::Result<ExitCode> {
         let (p0, first) = (&plan[0].0, &images[&plan[0].0]);
         for (path, _) in &plan {
             let img = &images[path];
-            if img.alpha.is_some() {
-                anyhow::bail!(
-                    "{}: --gpu maps RGB frames; this one has alpha (drop --gpu)",
-                    path.display()
-                );
-            }
             if (img.width, img.height) != (first.width, first.height) {
                 anyhow::bail!(
                     "{}: --gpu needs frames of one size: this one is {}×{}, {} is {}×{}",
@@ -285,6 +279,8 @@ pub fn run(args: &SequenceArgs) -> anyhow::Result<ExitCode> {
     let mut samples = Vec::with_capacity(total as usize);
     let mut stimulus_line = Vec::with_capacity(total as usize);
     let mut scene: Vec<[f32; 3]> = Vec::new();
+    // The stored (premultiplied) colour of a frame with alpha.
+    let mut stored: Vec<[f32; 3]> = Vec::new();
     let mut display: Vec<[f32; 3]> = Vec::new();
     let mut index: u64 = 0;
     for (path, hold) in &plan {
@@ -292,6 +288,14 @@ pub fn run(args: &SequenceArgs) -> anyhow::Result<ExitCode> {
         for _ in 0..*hold {
             scene.clear();
             scene.extend(img.pixels.iter().map(|p| [p[0] * kf, p[1] * kf, p[2] * kf]));
+            // Premultiplied colour is seen as its straight colour `C/A`, as
+            // `eyelight tonemap` sees it (`Pipeline::run_premultiplied`): the
+            // statistics, the white estimate and the display are the
+            // straight colour's, and the display is premultiplied again.
+            if let Some(alpha) = &img.alpha {
+                std::mem::swap(&mut scene, &mut stored);
+                eyelight_tonemap::straight_colour(&stored, alpha, &mut scene);
+            }
             let stim = match &mut gpu {
                 Some(g) => g.stimulus(&scene)?,
                 None => {
@@ -317,7 +321,10 @@ pub fn run(args: &SequenceArgs) -> anyhow::Result<ExitCode> {
                 .expect("the observer has a model");
             let mut wb_xy = None;
             if let Some(g) = &mut gpu {
-                let (d, white) = g.frame(tick, &a)?;
+                let (mut d, white) = g.frame(tick, &a)?;
+                if let Some(alpha) = &img.alpha {
+                    eyelight_tonemap::premultiply(&mut d, alpha);
+                }
                 display = d;
                 wb_xy = white;
             } else {
@@ -327,17 +334,19 @@ pub fn run(args: &SequenceArgs) -> anyhow::Result<ExitCode> {
                     wb_xy = observer.balance(&e, tick).map(|w| w.white());
                 }
                 display.resize(scene.len(), [0.0; 3]);
-                // Premultiplied colour is mapped as its straight colour and
-                // premultiplied again: the frame is the result over black.
                 observer
                     .display(
                         &mut pipeline,
                         (img.width as usize, img.height as usize),
                         &mut scene,
-                        img.alpha.as_deref(),
+                        None,
                         &mut display,
                     )
                     .context("image size does not match its pixels")?;
+                // Premultiplied again: the frame is the result over black.
+                if let Some(alpha) = &img.alpha {
+                    eyelight_tonemap::premultiply(&mut display, alpha);
+                }
             }
             let mut out =
                 HdrImage::from_pixels(img.width, img.height, std::mem::take(&mut display));

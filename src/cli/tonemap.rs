@@ -231,12 +231,6 @@ fn gpu_map(
     params: eyelight_tonemap::OperatorParams,
     options: PipelineOptions,
 ) -> anyhow::Result<Result<Vec<[f32; 3]>, ExitCode>> {
-    if img.alpha.is_some() {
-        anyhow::bail!(
-            "{}: --gpu maps RGB images; this one has alpha (drop --gpu)",
-            args.input.display()
-        );
-    }
     if options.calibrate != Calibrate::Off {
         return Ok(Err(refuse(format!(
             "--gpu does not apply to --calibrate {} on a relative image: give --scale or --exposure",
@@ -258,13 +252,20 @@ fn gpu_map(
     let mut result = None;
     for _ in 0..runs {
         let t = Instant::now();
-        result = Some(eyelight_gpu_visual::map_image(
+        // Premultiplied colour, as on the CPU (`Pipeline::run_premultiplied`):
+        // the passes map the straight colour, which is premultiplied again.
+        let straight = img.alpha.as_ref().map(|_| img.unpremultiplied());
+        let (mut out, state) = eyelight_gpu_visual::map_image(
             &gpu,
             img.width,
             img.height,
-            &img.pixels,
+            straight.as_deref().unwrap_or(&img.pixels),
             settings.clone(),
-        )?);
+        )?;
+        if let Some(alpha) = &img.alpha {
+            eyelight_tonemap::premultiply(&mut out, alpha);
+        }
+        result = Some((out, state));
         ms.push(t.elapsed().as_secs_f64() * 1e3);
     }
     let Some((out, state)) = result else {

@@ -50,7 +50,7 @@ pub use options::{OperatorOptions, OptionError, OPTIONS};
 pub use params::InvalidParameter;
 pub use pattanaik::{Pattanaik, PattanaikParams};
 pub use photographic::{Photographic, PhotographicParams};
-pub use pipeline::{Calibrate, Pipeline, PipelineOptions};
+pub use pipeline::{premultiply, straight_colour, Calibrate, Pipeline, PipelineOptions};
 pub use registry::{build, BuildError, OperatorParams, UnknownOperator, OPERATORS};
 pub use reinhard::{Reinhard, ReinhardParams};
 

@@ -76,6 +76,38 @@ fn coverage(a: f32) -> f32 {
     }
 }
 
+/// The straight colour `C/A` of premultiplied pixels into `out` (cleared
+/// first), with the coverage rule of [`Pipeline::run_premultiplied`]: the
+/// first step of that method, for a host that maps the straight colour
+/// elsewhere (the GPU passes).
+///
+/// # Panics
+/// When `alpha` is not one value per pixel.
+pub fn straight_colour(pixels: &[[f32; 3]], alpha: &[f32], out: &mut Vec<[f32; 3]>) {
+    assert_eq!(alpha.len(), pixels.len(), "alpha size");
+    out.clear();
+    out.extend(pixels.iter().zip(alpha).map(|(p, &a)| {
+        let k = coverage(a);
+        [p[0] / k, p[1] / k, p[2] / k]
+    }));
+}
+
+/// Premultiplies mapped straight colour again, `T·A` with the coverage
+/// rule of [`Pipeline::run_premultiplied`] (`A ≤ 0` or non-finite: kept as
+/// mapped): the last step of that method, for a host that maps the
+/// straight colour elsewhere (the GPU passes) and must give the same
+/// result.
+///
+/// # Panics
+/// When `alpha` is not one value per pixel.
+pub fn premultiply(pixels: &mut [[f32; 3]], alpha: &[f32]) {
+    assert_eq!(alpha.len(), pixels.len(), "alpha size");
+    for (o, &a) in pixels.iter_mut().zip(alpha) {
+        let k = coverage(a);
+        *o = [o[0] * k, o[1] * k, o[2] * k];
+    }
+}
+
 /// Log-average scotopic luminance `exp(mean(ln(δ + V)))` over finite pixels
 /// ([`eyelight_color::scotopic`]), in fixed chunks combined in order: the
 /// same bits for any thread count; `δ` when no pixel is finite.
@@ -257,21 +289,14 @@ impl Pipeline {
     ) -> FrameContext {
         assert_eq!(alpha.len(), frame.pixels.len(), "alpha size");
         let mut straight = std::mem::take(&mut self.straight);
-        straight.clear();
-        straight.extend(frame.pixels.iter().zip(alpha).map(|(p, &a)| {
-            let k = coverage(a);
-            [p[0] / k, p[1] / k, p[2] / k]
-        }));
+        straight_colour(frame.pixels, alpha, &mut straight);
         let f = Frame {
             pixels: &straight,
             ..*frame
         };
         let ctx = self.run(&f, adaptation, out);
         self.straight = straight;
-        for (o, &a) in out.iter_mut().zip(alpha) {
-            let k = coverage(a);
-            *o = [o[0] * k, o[1] * k, o[2] * k];
-        }
+        premultiply(out, alpha);
         ctx
     }
 }
