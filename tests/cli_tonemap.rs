@@ -508,3 +508,37 @@ fn gpu_gives_the_cpu_display_values_for_every_operator() {
     cpu.sort_unstable();
     assert_eq!(all, cpu);
 }
+
+#[test]
+fn timing_prints_the_operator_and_the_io_of_the_command() {
+    // `--timing`: one line for the runs of the operator, one for the read,
+    // the write and the whole command, whose time holds the other three.
+    let input = synthetic_input();
+    let output = common::tmp("cli-tonemap", "timing-out.exr");
+    let o = common::eyelight(&[
+        "tonemap",
+        input.to_str().unwrap(),
+        output.to_str().unwrap(),
+        "--op",
+        "reinhard",
+        "--timing",
+        "3",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8_lossy(&o.stderr);
+    let field = |line: &str, key: &str| -> f64 {
+        let mut it = line.split_whitespace();
+        it.position(|w| w == key).expect(key);
+        it.next().unwrap().parse().unwrap()
+    };
+    let op = err.lines().find(|l| l.starts_with("timing: op")).expect("op line");
+    let io = err.lines().find(|l| l.starts_with("timing: io")).expect("io line");
+    let (runs_min, read, write, whole) = (
+        field(op, "min_ms"),
+        field(io, "read_ms"),
+        field(io, "write_ms"),
+        field(io, "whole_ms"),
+    );
+    assert!(read > 0.0 && write > 0.0 && runs_min > 0.0, "{err}");
+    assert!(whole >= read + write + 3.0 * runs_min, "{err}");
+}

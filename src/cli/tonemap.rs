@@ -58,7 +58,9 @@ pub struct TonemapArgs {
     /// and writing) this many times and print to stderr the median and
     /// fastest wall time in ms and the adaptation luminances (cone, rod,
     /// cd/m²) the operator saw; the output is that of the last run (every
-    /// run gives the same bits).
+    /// run gives the same bits). A second line gives the time to read the
+    /// input and to write the output, and the whole command's time in the
+    /// process, ms.
     #[arg(long, value_name = "RUNS")]
     pub timing: Option<usize>,
     /// Tone map on the GPU (wgpu; Mesa lavapipe where there is no GPU)
@@ -139,8 +141,11 @@ pub fn run(args: &TonemapArgs) -> anyhow::Result<ExitCode> {
         max_pixels: args.max_pixels,
         ..ReadOptions::default()
     };
+    let whole = Instant::now();
     eyelight_hdr::check_output(&args.output)?;
+    let read = Instant::now();
     let img = read_image(&args.input, &opts)?;
+    let read_ms = read.elapsed().as_secs_f64() * 1e3;
     let options = PipelineOptions {
         scale: args.scale,
         exposure: args.exposure,
@@ -174,7 +179,18 @@ pub fn run(args: &TonemapArgs) -> anyhow::Result<ExitCode> {
             PngDepth::Eight
         },
     };
+    let write = Instant::now();
     write_image(&args.output, &display, wopts)?;
+    if args.timing.is_some() {
+        // The I/O floor of the command beside the operator's time: the
+        // whole minus read, write and the runs is the command's own
+        // overhead (checks, buffers, the GPU device with --gpu).
+        eprintln!(
+            "timing: io read_ms {read_ms:.3} write_ms {:.3} whole_ms {:.3}",
+            write.elapsed().as_secs_f64() * 1e3,
+            whole.elapsed().as_secs_f64() * 1e3
+        );
+    }
     Ok(ExitCode::SUCCESS)
 }
 
