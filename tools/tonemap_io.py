@@ -11,7 +11,9 @@ every column alike:
   map), write, and the process's own whole time;
 - eyelight floor: read + write, the same library reading the file and writing the
   output with nothing between (the I/O floor of the command);
-- pfs floor: `pfsin IN | pfsout OUT.exr` (pfstools' read + write of the same file);
+- eyelight --half: the same command writing f16 colour (`--half`), as pfsout writes it;
+- pfs floor: `pfsin IN | pfsout OUT.exr` (pfstools' read + write of the same file; pfsout
+  writes f16 colour, PIZ);
 - pfstmo whole: `pfsin IN | pfstmo_reinhard02 | pfsout OUT.exr`.
 
 Prints a Markdown table and the ratios: whole / (floor + operator) (1.0 means the command
@@ -69,7 +71,7 @@ def main():
     rows = []
     for name in a.images:
         src = ROOT / "assets" / "hdr" / f"{name}.exr"
-        cols = {k: [] for k in ["whole", "read", "op", "write", "inproc", "pfs_floor", "pfstmo"]}
+        cols = {k: [] for k in ["whole", "read", "op", "write", "inproc", "half", "pfs_floor", "pfstmo"]}
         for _ in range(a.runs):
             ms, err = wall([a.bin, "tonemap", str(src), str(out / "e.exr"), "--op", "reinhard", "--timing", "1"])
             cols["whole"].append(ms)
@@ -77,6 +79,8 @@ def main():
             cols["op"].append(field(err, "median_ms"))
             cols["write"].append(field(err, "write_ms"))
             cols["inproc"].append(field(err, "whole_ms"))
+            ms, _ = wall([a.bin, "tonemap", str(src), str(out / "h.exr"), "--op", "reinhard", "--half"])
+            cols["half"].append(ms)
             ms, _ = wall(f"pfsin '{src}' | pfsout '{out / 'p.exr'}'", shell=True)
             cols["pfs_floor"].append(ms)
             ms, _ = wall(f"pfsin '{src}' | pfstmo_reinhard02 | pfsout '{out / 't.exr'}'", shell=True)
@@ -85,13 +89,16 @@ def main():
         floor = med["read"] + med["write"]
         rows.append((name, med, floor))
     print(f"| image | eyelight whole ms | read | operator | write | in process | eyelight floor (read + write) | "
-          f"whole / (floor + operator) | pfs floor ms | pfstmo whole ms | pfstmo / eyelight whole | pfs floor / eyelight floor |")
-    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+          f"whole / (floor + operator) | eyelight --half ms | pfs floor ms | pfstmo whole ms | pfstmo / eyelight whole | "
+          f"pfstmo / eyelight --half | pfs floor / eyelight floor |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for name, m, floor in rows:
         print(f"| {name} | {m['whole']:.0f} | {m['read']:.0f} | {m['op']:.1f} | {m['write']:.0f} | {m['inproc']:.0f} | "
-              f"{floor:.0f} | {m['whole'] / (floor + m['op']):.2f} | {m['pfs_floor']:.0f} | {m['pfstmo']:.0f} | "
-              f"{m['pfstmo'] / m['whole']:.2f} | {m['pfs_floor'] / floor:.2f} |")
-    print(f"\nmedians of {a.runs} interleaved runs; binary {a.bin}")
+              f"{floor:.0f} | {m['whole'] / (floor + m['op']):.2f} | {m['half']:.0f} | {m['pfs_floor']:.0f} | "
+              f"{m['pfstmo']:.0f} | {m['pfstmo'] / m['whole']:.2f} | {m['pfstmo'] / m['half']:.2f} | "
+              f"{m['pfs_floor'] / floor:.2f} |")
+    load = os.getloadavg()[0]
+    print(f"\nmedians of {a.runs} interleaved runs; binary {a.bin}; load average {load:.1f} at the end")
 
 
 if __name__ == "__main__":
