@@ -17,6 +17,7 @@ pub mod sequence;
 pub mod sweep;
 pub mod sweep_shard;
 pub mod tonemap;
+pub mod view;
 
 /// eyelight: HDR frames as a human eye would see them.
 #[derive(Debug, Parser)]
@@ -55,6 +56,8 @@ pub enum Command {
     Sweep(Box<sweep::SweepArgs>),
     /// Run a scripted walkthrough: frames, stats.csv, contact sheet, adaptation plot, APNG preview; snapshot and resume (GPU).
     Run(Box<run::RunArgs>),
+    /// Walk through a scenario in a window (keys, mouse, HUD); record the walk as a scenario (GPU, X11).
+    View(Box<view::ViewArgs>),
     /// Write the procedural scenes as glTF to assets/scenes (or --check them).
     Scenes(scenes::ScenesArgs),
 }
@@ -129,5 +132,6 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Reference(args) => reference::run(&args),
         Command::Merge(args) => merge::run(&args),
         Command::Sweep(args) => sweep::run(&args),
+        Command::View(args) => view::run(&args),
     }
 }

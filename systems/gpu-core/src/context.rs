@@ -68,10 +68,17 @@ impl GpuContext {
     /// device on it with the adapter's own limits and, where present, the
     /// `TIMESTAMP_QUERY` feature.
     pub fn new() -> Result<GpuContext, GpuError> {
+        Self::with_instance().map(|(ctx, ..)| ctx)
+    }
+
+    /// As [`GpuContext::new`], with the instance and the adapter the device
+    /// was made from: what a window's surface needs to be presented by this
+    /// device (`wgpu::Instance::create_surface`, `Surface::get_capabilities`).
+    pub fn with_instance() -> Result<(GpuContext, wgpu::Instance, wgpu::Adapter), GpuError> {
         pollster::block_on(Self::new_async())
     }
 
-    async fn new_async() -> Result<GpuContext, GpuError> {
+    async fn new_async() -> Result<(GpuContext, wgpu::Instance, wgpu::Adapter), GpuError> {
         let desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
         let backends = desc.backends;
         let instance = wgpu::Instance::new(desc);
@@ -135,12 +142,13 @@ impl GpuContext {
                 adapter: info.name.clone(),
                 error,
             })?;
-        Ok(GpuContext {
+        let ctx = GpuContext {
             device,
             queue,
             info,
             timestamps,
-        })
+        };
+        Ok((ctx, instance, adapter))
     }
 
     /// One line naming the adapter, its backend and driver, for reports.

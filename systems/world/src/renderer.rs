@@ -405,7 +405,19 @@ impl GpuRenderer {
         gi: Option<GiSettings>,
         shadows: ShadowSettings,
     ) -> Result<GpuRenderer> {
-        let ctx = GpuContext::new()?;
+        Self::on_context(GpuContext::new()?, scene, width, height, gi, shadows)
+    }
+
+    /// As [`GpuRenderer::with_shadows`], on the device of `ctx` (one whose
+    /// instance also presents a window: `GpuContext::with_instance`).
+    pub fn on_context(
+        ctx: GpuContext,
+        scene: &Scene,
+        width: u32,
+        height: u32,
+        gi: Option<GiSettings>,
+        shadows: ShadowSettings,
+    ) -> Result<GpuRenderer> {
         let sky = scene.sky.unwrap_or([0.0; 3]);
         let objects = ObjectIndex::of(scene);
         let data = scene_data(scene, &objects);
