@@ -872,6 +872,68 @@ fn catalogue_rows(f: &Fixtures) -> Vec<Row> {
         vec![o],
     );
 
+    // view SCENARIO --size 8x8 --ticks 1: every input and output is refused
+    // before a window opens (no display is needed for these rows).
+    let view = |input: &str| v(&["view", input, "--size", "8x8", "--ticks", "1"]);
+    input_rows(
+        &mut rows,
+        f,
+        "view",
+        "ron",
+        |_, p| view(&s(p)),
+        &other_ron,
+        ron_other,
+        ron_empty,
+        ron_truncated,
+        |_| vec![],
+    );
+    output_rows(&mut rows, f, "view", Some("ron"), |o| {
+        let mut a = view(&ron);
+        a.extend(v(&["--record", &s(o)]));
+        a
+    });
+    // --input-script: missing, a line that is no event, a tick going back.
+    let script = f.at("missing-script.txt");
+    let mut args = view(&ron);
+    args.extend(v(&["--input-script", &s(&script)]));
+    rows.push(Row {
+        command: "view",
+        kind: Kind::Missing,
+        args,
+        names: vec![s(&script)],
+        cause: read_error(&script),
+        untouched: vec![],
+    });
+    for (name, text, cause) in [
+        ("bad-event.txt", "0 down W\n1 jump\n", "line 2: unknown event 'jump'"),
+        ("back.txt", "3 down W\n1 up W\n", "line 2: tick 1 comes after tick 3"),
+    ] {
+        let script = f.at(name);
+        std::fs::write(&script, text).unwrap();
+        let mut args = view(&ron);
+        args.extend(v(&["--input-script", &s(&script)]));
+        bad_value(&mut rows, "view", args, &[&s(&script)], cause, vec![]);
+    }
+    let shot = f.at("view-shot.png");
+    let mut args = view(&ron);
+    args.extend(v(&["--screenshot-at", "3", &s(&shot)]));
+    bad_value(
+        &mut rows,
+        "view",
+        args,
+        &["--screenshot-at 3"],
+        "the view runs ticks 0 to 0",
+        vec![shot],
+    );
+    bad_value(
+        &mut rows,
+        "view",
+        v(&["view", &ron, "--ticks", "0"]),
+        &["--ticks 0"],
+        "run at least one tick",
+        vec![],
+    );
+
     // scenes --out DIR, and --check: a folder that is missing, and one whose
     // cornell.gltf is empty (a stale file; the others are up to date).
     let missing = f.at("missing-scenes");

@@ -304,6 +304,7 @@ const GRAPH: &[Crate] = &[
             "rayon",
             "serde",
             "serde_json",
+            "winit",
         ],
         dev: &["criterion", "proptest", "roxmltree"],
     },
