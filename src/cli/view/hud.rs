@@ -18,10 +18,18 @@ pub fn lines(s: &Session) -> Vec<String> {
     let m = &r.measurement;
     let st = &s.walk.scenario().stages;
     let g = &st.renderer;
-    let gi = format!(
-        "GI {:?}: {} cascades of {}³, {} iterations, RSM {}²",
-        g.gi, g.cascades, g.grid, g.iterations, g.rsm_size
-    );
+    let sw = s.walk.scenario().switches_at(r.t_ns);
+    let gi = match g.gi {
+        eyelight_scene::scenario::Gi::Off => "GI off (the scenario's renderer has none)".to_owned(),
+        _ => format!(
+            "GI {}: LPV {} cascades of {}³, {} iterations, RSM {}²",
+            if sw.gi { "on" } else { "off" },
+            g.cascades,
+            g.grid,
+            g.iterations,
+            g.rsm_size
+        ),
+    };
     let t = &r.timings;
     let mut times = format!(
         "ms: render {:.1}, measure {:.1}, display {:.1}",
@@ -59,13 +67,11 @@ pub fn lines(s: &Session) -> Vec<String> {
             m.white_estimate[0], m.white_estimate[1], e.white[0], e.white[1]
         ),
         format!(
-            "adaptation {}, operator {}, estimator {}",
+            "adaptation {}{}, operator {}, estimator {}",
             st.adaptation.model.as_str(),
-            st.tonemap.operator.as_str(),
-            st.white_balance
-                .estimator
-                .as_ref()
-                .map_or("none", |e| e.as_str())
+            if sw.freeze_adaptation { " (frozen)" } else { "" },
+            sw.operator,
+            sw.estimator.as_deref().unwrap_or("none")
         ),
         gi,
         times,

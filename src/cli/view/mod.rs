@@ -27,14 +27,18 @@ use std::process::ExitCode;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use eyelight_hdr::write_atomic;
-use eyelight_scene::scenario::{Aim, CameraKey, CameraKeys, Interp, Scenario, Seconds};
+use eyelight_scene::scenario::stages::{TONEMAP_OPERATORS, WHITE_BALANCE_ESTIMATORS};
+use eyelight_scene::scenario::{
+    Aim, CameraKey, CameraKeys, EstimatorName, Gi, Interp, OperatorName, Scenario, Seconds,
+    StageChange,
+};
 use eyelight_scene::{load_gltf, LoadOptions, Scene};
 
 use super::render::parse_size;
 use super::run::DEFAULT_SCENARIO;
 use crate::world::resources::Script;
 use crate::world::{self, TickRecord, Walkthrough};
-use script::{Event, InputScript, Walker};
+use script::{Event, InputScript, Key, Walker};
 
 /// Ticks one frame runs at most (live clock).
 pub const MAX_CATCH_UP: u64 = 4;
@@ -45,7 +49,9 @@ const SCENE_DURATION_S: f64 = 3600.0;
 #[derive(Debug, Args)]
 #[command(after_help = "Keys: W A S D or the arrows move (1.4 m/s; Shift ×3), \
 drag with the left mouse button to look (0.1°/px), F fly mode on/off (Space up, C down; \
-walking keeps the eye height), H the HUD on/off, Escape closes. The window shows the \
+walking keeps the eye height), H the HUD on/off, G indirect light (GI) on/off, O the next \
+tone-mapping operator, B the next white-balance estimator, P freeze/unfreeze adaptation \
+(G, O, B and P are recorded as the scenario's changes), Escape closes. The window shows the \
 display frames of the scenario's fixed-timestep world; --record writes the walk as a \
 scenario that `eyelight run` replays with the same per-tick simulation digests.")]
 pub struct ViewArgs {
@@ -108,17 +114,19 @@ impl Session {
     /// Run the next tick: `events` applied, the walker moved over the step
     /// before it, its pose the tick's camera key.
     pub fn tick(&mut self, events: impl IntoIterator<Item = Event>) -> Result<&TickRecord> {
-        for e in events {
-            self.walker.apply(e);
-        }
-        if self.next_tick > 0 {
-            self.walker.advance(self.step_ns as f64 * 1e-9);
-        }
         let t = self
             .next_tick
             .checked_mul(self.step_ns)
             .filter(|t| *t <= eyelight_scene::scenario::MAX_TIME_NS)
             .context("the walk is longer than a scenario may be")?;
+        for e in events {
+            if let Some(k) = self.walker.apply(e) {
+                self.switch(k, t);
+            }
+        }
+        if self.next_tick > 0 {
+            self.walker.advance(self.step_ns as f64 * 1e-9);
+        }
         let key = CameraKey {
             t: Seconds(t),
             position: self.walker.position,
@@ -137,6 +145,53 @@ impl Session {
         Ok(self.last.insert(r))
     }
 
+    /// A switch key pressed before the tick at `t_ns`: a change of the
+    /// scenario's switches from then on (in the world's scenario, so that
+    /// the tick sees it, and in the recording's). Indirect light in a
+    /// scenario with `gi: Off`, and the estimator of one without white
+    /// balance, have nothing to switch: the key does nothing. The operator
+    /// and estimator keys step through `eyelight tonemap --op`'s and
+    /// `eyelight balance --estimator`'s lists in order (with
+    /// `downsample` ≠ 1, the filtered estimators only).
+    fn switch(&mut self, key: Key, t_ns: u64) {
+        let now = self.walk.scenario().switches_at(t_ns);
+        let next = |list: &[&'static str], current: Option<&str>| -> &'static str {
+            let i = current.and_then(|c| list.iter().position(|n| *n == c));
+            list[i.map_or(0, |i| (i + 1) % list.len())]
+        };
+        let mut c = StageChange {
+            t: Seconds(t_ns),
+            gi: None,
+            operator: None,
+            estimator: None,
+            freeze_adaptation: None,
+        };
+        match key {
+            Key::Gi if self.base.stages.renderer.gi != Gi::Off => c.gi = Some(!now.gi),
+            Key::Operator => {
+                c.operator =
+                    OperatorName::new(next(TONEMAP_OPERATORS, Some(&now.operator))).ok()
+            }
+            Key::Estimator if now.estimator.is_some() => {
+                let filtered = ["general-grey-world", "grey-edge", "grey-edge-2"];
+                let list: &[&'static str] = if self.base.stages.white_balance.downsample != 1 {
+                    &filtered
+                } else {
+                    WHITE_BALANCE_ESTIMATORS
+                };
+                c.estimator = EstimatorName::new(next(list, now.estimator.as_deref())).ok();
+            }
+            Key::Freeze => c.freeze_adaptation = Some(!now.freeze_adaptation),
+            _ => return,
+        }
+        if c.is_empty() {
+            return;
+        }
+        let changes = &mut self.walk.world.resource_mut::<Script>().into_inner().scenario.changes;
+        let at = changes.partition_point(|x| x.t <= c.t);
+        changes.insert(at, c);
+    }
+
     /// The walk so far as a scenario: the loaded one with the camera path
     /// replaced by the keys of every tick run, the duration ending at the
     /// last, the scene named by its absolute path.
@@ -149,6 +204,7 @@ impl Session {
         }
         let mut s = self.base.clone();
         s.scene = self.scene_file.clone();
+        s.changes = self.walk.scenario().changes.clone();
         s.duration = Seconds(self.keys.last().map_or(0, |k| k.t.ns()));
         s.camera.keys = CameraKeys::new(self.keys.clone()).map_err(|e| anyhow::anyhow!("{e}"))?;
         Ok(s)

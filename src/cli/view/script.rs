@@ -14,7 +14,9 @@
 //! Ticks are in non-decreasing order; the events of tick k apply before
 //! tick k runs. Keys: `W A S D` and `Up Down Left Right` (move), `Space`
 //! and `C` (up and down in fly mode), `Shift` (run), `F` (fly mode on/off),
-//! `H` (the HUD on/off).
+//! `H` (the HUD on/off), `G` (indirect light on/off), `O` (the next
+//! tone-mapping operator), `B` (the next white-balance estimator), `P`
+//! (adaptation frozen/running).
 
 use std::path::Path;
 
@@ -43,6 +45,13 @@ pub enum Key {
     Run,
     Fly,
     Hud,
+    /// Switches that become the scenario's `changes`: indirect light on or
+    /// off, the next tone-mapping operator, the next white-balance
+    /// estimator, adaptation frozen or running.
+    Gi,
+    Operator,
+    Estimator,
+    Freeze,
 }
 
 impl Key {
@@ -58,6 +67,10 @@ impl Key {
             "shift" => Key::Run,
             "f" => Key::Fly,
             "h" => Key::Hud,
+            "g" => Key::Gi,
+            "o" => Key::Operator,
+            "b" => Key::Estimator,
+            "p" => Key::Freeze,
             _ => return None,
         })
     }
@@ -192,17 +205,23 @@ impl Walker {
     }
 
     /// Apply one event: keys held or released, switches toggled on a key's
-    /// press, mouse motion turning the view.
-    pub fn apply(&mut self, e: Event) {
+    /// press, mouse motion turning the view. Returns the key pressed (down
+    /// when it was not, or pressed), for the switches the walker does not
+    /// hold itself.
+    pub fn apply(&mut self, e: Event) -> Option<Key> {
         match e {
             Event::Down(k) => {
                 if !self.held.contains(&k) {
                     self.held.push(k);
                     self.toggle(k);
+                    return Some(k);
                 }
             }
             Event::Up(k) => self.held.retain(|h| *h != k),
-            Event::Press(k) => self.toggle(k),
+            Event::Press(k) => {
+                self.toggle(k);
+                return Some(k);
+            }
             Event::Mouse(dx, dy) => {
                 // Mouse right turns right (yaw positive turns left).
                 self.yaw_deg -= dx * DEG_PER_PX;
@@ -210,6 +229,7 @@ impl Walker {
                     (self.pitch_deg - dy * DEG_PER_PX).clamp(-MAX_PITCH_DEG, MAX_PITCH_DEG);
             }
         }
+        None
     }
 
     fn holds(&self, k: Key) -> bool {

@@ -113,6 +113,10 @@ fn key_of(code: KeyCode) -> Option<Key> {
         KeyCode::ShiftLeft | KeyCode::ShiftRight => Key::Run,
         KeyCode::KeyF => Key::Fly,
         KeyCode::KeyH => Key::Hud,
+        KeyCode::KeyG => Key::Gi,
+        KeyCode::KeyO => Key::Operator,
+        KeyCode::KeyB => Key::Estimator,
+        KeyCode::KeyP => Key::Freeze,
         _ => return None,
     })
 }

@@ -273,6 +273,7 @@ fn scenario() -> impl Strategy<Value = Scenario> {
                     })
                     .collect(),
                 stages,
+                changes: Vec::new(),
             },
         )
 }

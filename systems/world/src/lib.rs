@@ -178,6 +178,7 @@ impl Walkthrough {
 
     /// Run one tick; the first call runs tick 0.
     pub fn step(&mut self) -> Result<TickRecord> {
+        self.apply_switches()?;
         self.schedule.run(&mut self.world);
         if let Some(e) = self.world.resource_mut::<TickError>().0.take() {
             let tick = self.world.resource::<SimClock>().tick;
@@ -199,6 +200,34 @@ impl Walkthrough {
             timings: *self.world.resource::<Timings>(),
             digests: *self.world.resource::<Digests>(),
         })
+    }
+
+    /// Set the scenario's switches at the coming tick's time
+    /// ([`Scenario::switches_at`]: its `changes`) on the renderer and the
+    /// eye, before the tick runs. A pure function of the time, so a resumed
+    /// run needs nothing from the snapshot for it; a scenario without
+    /// changes is left as it is.
+    fn apply_switches(&mut self) -> Result<()> {
+        let clock = *self.world.resource::<SimClock>();
+        let script = self.world.resource::<Script>();
+        if script.scenario.changes.is_empty() {
+            return Ok(());
+        }
+        let tick = if clock.started { clock.tick + 1 } else { 0 };
+        let s = script
+            .scenario
+            .switches_at(tick.saturating_mul(clock.clock.step_ns));
+        self.world.non_send_mut::<RendererSlot>().0.set_indirect(s.gi);
+        let mut eye = self.world.non_send_mut::<EyeSlot>();
+        let e = &mut eye.0;
+        e.set_operator(&s.operator).context("changes")?;
+        if let Some(name) = &s.estimator {
+            e.set_estimator(name).context("changes")?;
+        }
+        e.set_frozen(s.freeze_adaptation);
+        let request = e.request();
+        self.world.resource_mut::<WhiteBalanceRequest>().0 = request;
+        Ok(())
     }
 
     /// The display frame of the last tick.

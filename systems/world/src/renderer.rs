@@ -126,6 +126,10 @@ pub struct HdrFrame {
 /// Renders frames of one scene at one size.
 pub trait Renderer {
     fn render(&mut self, inputs: &FrameInputs) -> Result<HdrFrame>;
+
+    /// Indirect light on or off for the next frames (a scenario's `changes`;
+    /// `eyelight view`'s key). A renderer without indirect light ignores it.
+    fn set_indirect(&mut self, _on: bool) {}
 }
 
 /// The objects of a scene (distinct [`eyelight_scene::Mesh::object`] names,
@@ -371,6 +375,8 @@ pub struct GpuRenderer {
     illuminants: Option<IlluminantPass>,
     /// Texels per side of each face of the eye cube map.
     cube_size: u32,
+    /// Whether the frames get the LPV's indirect light ([`Renderer::set_indirect`]).
+    indirect: bool,
 }
 
 impl GpuRenderer {
@@ -467,6 +473,7 @@ impl GpuRenderer {
             scaled: Vec::new(),
             illuminants: None,
             cube_size: DEFAULT_CUBE_SIZE,
+            indirect: true,
         })
     }
 
@@ -509,6 +516,10 @@ impl GpuRenderer {
 }
 
 impl Renderer for GpuRenderer {
+    fn set_indirect(&mut self, on: bool) {
+        self.indirect = on;
+    }
+
     fn render(&mut self, inputs: &FrameInputs) -> Result<HdrFrame> {
         let request = inputs.illuminants;
         let parts = Parts {
@@ -581,7 +592,8 @@ impl Renderer for GpuRenderer {
                 &self.lights,
             )
         })??;
-        if let Some(gi) = &mut self.gi {
+        let indirect = self.indirect;
+        if let Some(gi) = self.gi.as_mut().filter(|_| indirect) {
             let config = gi.settings().config;
             let cascades = if inputs.cascades.is_empty() {
                 config.cascades_around(camera.position)?
@@ -637,7 +649,7 @@ impl Renderer for GpuRenderer {
         }
         self.direct.submit_with_readback(&self.ctx, enc);
         let pixels = self.direct.read_frame(&self.ctx)?;
-        if let Some(gi) = &mut self.gi {
+        if let Some(gi) = self.gi.as_mut().filter(|_| indirect) {
             gi.finish(&self.ctx, &mut report)?;
         }
         let evidence = match &self.illuminants {

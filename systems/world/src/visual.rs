@@ -273,6 +273,20 @@ pub struct Eye {
     /// The scene frame after white balance (reused buffer).
     balanced: Vec<[f32; 3]>,
     display: Vec<[f32; 3]>,
+    /// What it was made from (for [`Eye::set_operator`],
+    /// [`Eye::set_estimator`]).
+    made: Made,
+    /// Adaptation frozen: [`Eye::adapt`] keeps the state.
+    frozen: bool,
+}
+
+/// The names and settings an [`Eye`] was made from.
+#[derive(Clone, Debug)]
+struct Made {
+    model: String,
+    operator: String,
+    exposure_ev: f64,
+    wb: WhiteBalanceSettings,
 }
 
 impl Eye {
@@ -366,13 +380,72 @@ impl Eye {
             ),
             balanced: Vec::new(),
             display: Vec::new(),
+            made: Made {
+                model: model.to_owned(),
+                operator: operator.to_owned(),
+                exposure_ev,
+                wb: wb.clone(),
+            },
+            frozen: false,
         })
     }
 
+    /// Tone map with operator `operator` (default parameters) from now on;
+    /// the adaptation and white-balance states go on. Nothing changes when
+    /// it is the operator already in use.
+    pub fn set_operator(&mut self, operator: &str) -> Result<()> {
+        if operator == self.made.operator {
+            return Ok(());
+        }
+        let m = &self.made;
+        let fresh = Eye::new(&m.model, operator, m.exposure_ev, &m.wb)?;
+        self.pipeline = fresh.pipeline;
+        self.made.operator = operator.to_owned();
+        Ok(())
+    }
+
+    /// Estimate the illuminant with `estimator` from now on (the rules of
+    /// [`Eye::new`] for the scenario's other white-balance settings); the
+    /// white balance's temporal state goes on. An eye without white balance
+    /// cannot be given one, nor one with it lose it.
+    pub fn set_estimator(&mut self, estimator: &str) -> Result<()> {
+        let current = self.made.wb.estimator.as_ref().map(|e| e.as_str());
+        if current == Some(estimator) {
+            return Ok(());
+        }
+        if current.is_none() {
+            anyhow::bail!("estimator '{estimator}': the eye has no white balance to change");
+        }
+        let mut wb = self.made.wb.clone();
+        wb.estimator =
+            Some(eyelight_scene::scenario::EstimatorName::new(estimator).map_err(anyhow::Error::msg)?);
+        let m = &self.made;
+        let fresh = Eye::new(&m.model, &m.operator, m.exposure_ev, &wb)?;
+        self.source = fresh.source;
+        self.made.wb = wb;
+        Ok(())
+    }
+
+    /// Freeze adaptation (its state holds at every [`Eye::adapt`]) or let it
+    /// run again.
+    pub fn set_frozen(&mut self, frozen: bool) {
+        self.frozen = frozen;
+    }
+
+    /// Whether adaptation is frozen.
+    pub fn frozen(&self) -> bool {
+        self.frozen
+    }
+
     /// Advance adaptation by `dt_s` seconds to the measured stimulus; the
-    /// first call, or `cut`, adapts completely.
+    /// first call, or `cut`, adapts completely; frozen ([`Eye::set_frozen`]),
+    /// the state holds.
     pub fn adapt(&mut self, m: &Measurement, dt_s: f64, cut: bool) {
         let Some(s) = &m.stimulus else { return };
+        // Frozen: the state holds, once it has one.
+        if self.frozen && self.observer.adapter().is_some() {
+            return;
+        }
         self.observer.adapt(s, Tick { dt: dt_s, cut });
     }
 

@@ -11,6 +11,7 @@
 //! same time, bit for bit.
 
 pub mod camera;
+pub mod changes;
 pub mod lights;
 pub mod objects;
 pub mod stages;
@@ -22,6 +23,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 pub use camera::{Aim, CameraKey, CameraKeys, CameraPath, CameraPose};
+pub use changes::{StageChange, StageSwitches};
 pub use lights::{Dimmer, LightTrack, Switch, Switches};
 pub use objects::{ObjectPose, ObjectTrack};
 pub use stages::{
@@ -72,6 +74,10 @@ pub struct Scenario {
     pub objects: Vec<ObjectTrack>,
     #[serde(default)]
     pub stages: Stages,
+    /// Changes of the stages' switches in time order (`eyelight view`'s
+    /// keys; see [`changes`]); none by default.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub changes: Vec<StageChange>,
 }
 
 /// Output size in pixels, each side 1-16384.
@@ -306,6 +312,29 @@ impl Scenario {
                         "two tracks for light '{}' (merge them)",
                         t.light.escape_debug()
                     ),
+                ));
+            }
+        }
+        for (i, c) in self.changes.iter().enumerate() {
+            if c.is_empty() {
+                return Err(invalid("changes", format!("change {i} changes nothing")));
+            }
+            if i > 0 && c.t < self.changes[i - 1].t {
+                return Err(invalid(
+                    "changes",
+                    format!("change {i} comes before change {} (keep time order)", i - 1),
+                ));
+            }
+            if c.gi == Some(true) && self.stages.renderer.gi == Gi::Off {
+                return Err(invalid(
+                    "changes",
+                    format!("change {i} turns indirect light on; the renderer has gi: Off"),
+                ));
+            }
+            if c.estimator.is_some() && self.stages.white_balance.estimator.is_none() {
+                return Err(invalid(
+                    "changes",
+                    format!("change {i} changes the estimator of a scenario without white balance"),
                 ));
             }
         }
