@@ -57,14 +57,26 @@ fn run_digests(stats: &Path) -> Vec<(u64, String)> {
         .collect()
 }
 
+/// A column of a run's stats.csv, as text.
+fn column(stats: &Path, name: &str) -> Vec<String> {
+    let text = std::fs::read_to_string(stats).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = header.iter().position(|h| *h == name).unwrap();
+    lines
+        .map(|l| l.split(',').nth(col).unwrap().to_string())
+        .collect()
+}
+
 #[test]
 fn a_scripted_walk_in_the_window_replays_through_run() {
     let script = common::tmp("cli-view", "walk.txt");
     // W held over the steps into ticks 1, 2 and 3 (released before tick
-    // 4); then, at tick 4, a look 50 px right and 20 px up.
+    // 4); then, at tick 4, a look 50 px right and 20 px up. P freezes
+    // adaptation from tick 2, G turns indirect light off from tick 4.
     std::fs::write(
         &script,
-        "# forward, stop, look\n0 down W\n4 up W\n4 mouse 50 -20\n",
+        "# forward, freeze, stop, look, no GI\n0 down W\n2 press P\n4 up W\n4 mouse 50 -20\n4 press g\n",
     )
     .unwrap();
     let walk = common::tmp("cli-view", "walk.ron");
@@ -111,6 +123,12 @@ fn a_scripted_walk_in_the_window_replays_through_run() {
     };
     assert!((y5 - y0 + 5.0).abs() < 1e-9 && (q5 - q0 - 2.0).abs() < 1e-9);
 
+    // The switches, as changes at their ticks' times.
+    let c = &s.changes;
+    assert_eq!(c.len(), 2, "{c:?}");
+    assert_eq!((c[0].t.ns(), c[0].freeze_adaptation), (500_000_000, Some(true)));
+    assert_eq!((c[1].t.ns(), c[1].gi), (1_000_000_000, Some(false)));
+
     // `eyelight run` of the recorded walk: the same digests, the same frame.
     let out = common::tmp("cli-view", "replay");
     let r = common::eyelight(&[
@@ -123,6 +141,14 @@ fn a_scripted_walk_in_the_window_replays_through_run() {
     ]);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     assert_eq!(run_digests(&out.join("stats.csv")), live);
+    // Frozen from tick 2: the cone adaptation luminance holds tick 1's value
+    // while the walk goes on; without GI from tick 4, no VPL is looked up.
+    let col = |name: &str| column(&out.join("stats.csv"), name);
+    let cone = col("cone_cd_m2");
+    assert!(cone[1] != cone[0], "adaptation did not run before the freeze: {cone:?}");
+    assert!(cone[2..].iter().all(|c| *c == cone[1]), "{cone:?}");
+    let vpls = col("vpls");
+    assert!(vpls[..4].iter().all(|v| v != "0") && vpls[4..] == ["0", "0"], "{vpls:?}");
     let a = image::open(&shot).unwrap().to_rgb8();
     let b = image::open(out.join("frame_00005.png")).unwrap().to_rgb8();
     assert_eq!(a.dimensions(), (64, 36));
@@ -137,4 +163,47 @@ fn a_scripted_walk_in_the_window_replays_through_run() {
     assert!(worst <= 1, "screenshot and replayed frame differ by {worst} codes");
     // Not a blank frame: the crypt's lanterns show.
     assert!(a.as_raw().iter().any(|&c| c > 16), "the screenshot is black");
+}
+
+/// Switching indirect light off by a change gives the frames of a renderer
+/// made without it (the peer: `gi: Off`), bit for bit, and switching it on
+/// again gives the LPV's frame back; frozen adaptation holds the state a
+/// running one would have moved.
+#[test]
+fn changes_switch_indirect_light_like_a_renderer_without_it() {
+    use eyelight::renderer::{scenario_gi, GpuRenderer};
+    use eyelight::world::{load, Walkthrough};
+    let (w, h) = (32, 18);
+    let world = |edit: &dyn Fn(&mut Scenario)| {
+        let (mut sc, scene) = load(&cloister()).unwrap();
+        sc.resolution.width = w;
+        sc.resolution.height = h;
+        edit(&mut sc);
+        let gi = scenario_gi(&sc, &scene).unwrap();
+        let r = GpuRenderer::with_gi(&scene, w, h, gi).unwrap();
+        Walkthrough::new(sc, scene, Box::new(r)).unwrap()
+    };
+    let change = |text: &str| -> Vec<eyelight::scene::scenario::StageChange> {
+        let t = format!(
+            "(scene: \"x.gltf\", duration: 1.0, changes: {text})"
+        );
+        Scenario::parse(&t, Path::new("changes.ron")).unwrap().changes
+    };
+    // Off at tick 1 (0.25 s), on again at tick 2.
+    let switched_changes = change("[(t: 0.25, gi: false), (t: 0.5, gi: true)]");
+    let mut switched = world(&|s| s.changes = switched_changes.clone());
+    let mut without = world(&|s| s.stages.renderer.gi = eyelight::scene::scenario::Gi::Off);
+    let mut with = world(&|_| {});
+    let mut frames = Vec::new();
+    for _ in 0..3 {
+        switched.step().unwrap();
+        without.step().unwrap();
+        with.step().unwrap();
+        let px = |w: &Walkthrough| w.rendered().unwrap().pixels.clone();
+        frames.push((px(&switched), px(&without), px(&with)));
+    }
+    assert_ne!(frames[0].1, frames[0].2, "the LPV adds nothing to this view");
+    assert_eq!(frames[0].0, frames[0].2, "tick 0: GI on");
+    assert_eq!(frames[1].0, frames[1].1, "tick 1: GI off is not the renderer without GI");
+    assert_eq!(frames[2].0, frames[2].2, "tick 2: GI on again");
 }
