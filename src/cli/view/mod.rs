@@ -88,6 +88,26 @@ pub struct ViewArgs {
     pub tick_minimised: bool,
 }
 
+/// The live tick clock: wall time owed to the world, run as whole ticks.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct TickClock {
+    /// Wall time not yet run as ticks, ns (less than a step after each
+    /// [`TickClock::due`]).
+    pub owed_ns: u64,
+}
+
+impl TickClock {
+    /// The ticks due after `elapsed_ns` more wall time with ticks of
+    /// `step_ns`: ⌊(owed + elapsed) / step⌋, the rest owed; more than
+    /// [`MAX_CATCH_UP`] run as that many and the rest is dropped.
+    pub fn due(&mut self, elapsed_ns: u64, step_ns: u64) -> u64 {
+        let owed = self.owed_ns.saturating_add(elapsed_ns);
+        let n = owed / step_ns.max(1);
+        self.owed_ns = if n > MAX_CATCH_UP { 0 } else { owed - n * step_ns };
+        n.min(MAX_CATCH_UP)
+    }
+}
+
 /// What `--screenshot-at` asks for.
 #[derive(Clone, Debug)]
 pub struct Screenshot {
@@ -298,11 +318,10 @@ pub fn run(args: &ViewArgs) -> Result<ExitCode> {
     for p in shot.iter().map(|s| &s.path).chain(args.record.iter()) {
         eyelight_hdr::check_output(p)?;
     }
-    if crate::lpv_auto::resolve_scenario(&file, &mut scenario)?.is_some() {
-        bail!(
-            "{}: gi: Auto is chosen from a measured front; give the configuration for a view",
-            file.display()
-        );
+    // `gi: Auto`: resolved from the scene's measured front, as `eyelight run`
+    // does; the recording carries the resolved settings.
+    if let Some(c) = crate::lpv_auto::resolve_scenario(&file, &mut scenario)? {
+        eprintln!("{}", c.explain());
     }
     if let Some((w, h)) = args.size {
         scenario.resolution.width = w;
@@ -367,4 +386,30 @@ pub fn run(args: &ViewArgs) -> Result<ExitCode> {
             last: None,
         })
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn whole_ticks_run_from_accumulated_wall_time() {
+        let step = 16_666_667; // 60 Hz
+        let mut c = TickClock::default();
+        // A fast frame (5 ms) runs none; three of them make 15 ms, still none;
+        // a fourth crosses one step.
+        for _ in 0..3 {
+            assert_eq!(c.due(5_000_000, step), 0);
+        }
+        assert_eq!(c.due(5_000_000, step), 1);
+        assert_eq!(c.owed_ns, 20_000_000 - step);
+        // A slow frame (60 ms) runs three ticks (50 000 001 ns), the rest owed.
+        let mut c = TickClock::default();
+        assert_eq!(c.due(60_000_000, step), 3);
+        assert_eq!(c.owed_ns, 9_999_999);
+        // A stall of a second runs MAX_CATCH_UP ticks and owes nothing.
+        let mut c = TickClock::default();
+        assert_eq!(c.due(1_000_000_000, step), MAX_CATCH_UP);
+        assert_eq!(c.owed_ns, 0);
+    }
 }

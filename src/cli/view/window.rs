@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 use anyhow::{anyhow, Context, Result};
@@ -18,7 +18,7 @@ use winit::keyboard::{KeyCode, PhysicalKey};
 use winit::window::{Window, WindowId};
 
 use super::script::{Event, InputScript, Key};
-use super::{hud, Screenshot, Session, MAX_CATCH_UP};
+use super::{hud, Screenshot, Session, TickClock};
 
 /// The blit's shader.
 pub const BLIT_WGSL: &str = include_str!("view_blit.wgsl");
@@ -52,16 +52,21 @@ struct App {
     window: Option<Arc<Window>>,
     present: Option<Present>,
     /// The live clock: when the last frame's ticks were counted, and the
-    /// wall time not yet run as ticks (ns).
+    /// wall time not yet run as ticks.
     clock: Option<Instant>,
-    owed_ns: u64,
+    clock_owed: TickClock,
+    /// Minimised: a zero-size surface, or the window reported occluded.
     paused: bool,
+    zero_size: bool,
+    occluded: bool,
     /// Live input waiting for the next tick.
     pending: Vec<Event>,
     cursor: Option<(f64, f64)>,
     dragging: bool,
     error: Option<anyhow::Error>,
     shot_written: bool,
+    /// Why the device was lost, once it was (its lost callback).
+    lost: Arc<Mutex<Option<String>>>,
 }
 
 /// Open the window, make the world on its device (`make`), and run until
@@ -79,6 +84,13 @@ pub fn show(
     let (ctx, instance, adapter) = GpuContext::with_instance()?;
     let (device, queue) = (ctx.device.clone(), ctx.queue.clone());
     let session = make(ctx)?;
+    let lost: Arc<Mutex<Option<String>>> = Arc::default();
+    let seen = lost.clone();
+    device.set_device_lost_callback(move |reason, message| {
+        if let Ok(mut l) = seen.lock() {
+            l.get_or_insert(format!("{reason:?}: {message}"));
+        }
+    });
     let mut app = App {
         opts,
         script,
@@ -90,13 +102,16 @@ pub fn show(
         window: None,
         present: None,
         clock: None,
-        owed_ns: 0,
+        clock_owed: TickClock::default(),
         paused: false,
+        zero_size: false,
+        occluded: false,
         pending: Vec::new(),
         cursor: None,
         dragging: false,
         error: None,
         shot_written: false,
+        lost,
     };
     let ran = event_loop.run_app(&mut app);
     app.finish(ran.map_err(|e| anyhow!("the window's event loop: {e}")))
@@ -278,13 +293,8 @@ impl App {
         if self.session.next_tick == 0 {
             return 1;
         }
-        self.owed_ns += (now - last).as_nanos() as u64;
-        let n = self.owed_ns / step;
-        self.owed_ns -= n * step;
-        if n > MAX_CATCH_UP {
-            self.owed_ns = 0;
-        }
-        n.min(MAX_CATCH_UP)
+        let elapsed = u64::try_from((now - last).as_nanos()).unwrap_or(u64::MAX);
+        self.clock_owed.due(elapsed, step)
     }
 
     /// The picture the window shows: the display frame, the HUD over it.
@@ -298,6 +308,9 @@ impl App {
     }
 
     fn frame(&mut self, el: &ActiveEventLoop) -> Result<()> {
+        if let Some(why) = self.lost.lock().ok().and_then(|l| l.clone()) {
+            return Err(anyhow!("the GPU device was lost ({why})"));
+        }
         for _ in 0..self.ticks_due() {
             let tick = self.session.next_tick;
             let events: Vec<Event> = match &self.script {
@@ -453,9 +466,14 @@ impl ApplicationHandler for App {
     fn window_event(&mut self, el: &ActiveEventLoop, _: WindowId, event: WindowEvent) {
         match event {
             WindowEvent::CloseRequested => el.exit(),
+            WindowEvent::Occluded(o) => {
+                self.occluded = o;
+                self.paused = self.zero_size || self.occluded;
+            }
             WindowEvent::Resized(size) => {
-                self.paused = size.width == 0 || size.height == 0;
-                if let (false, Some(p)) = (self.paused, &mut self.present) {
+                self.zero_size = size.width == 0 || size.height == 0;
+                self.paused = self.zero_size || self.occluded;
+                if let (false, Some(p)) = (self.zero_size, &mut self.present) {
                     p.config.width = size.width;
                     p.config.height = size.height;
                     p.surface.configure(&self.device, &p.config);
