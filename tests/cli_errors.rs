@@ -905,8 +905,16 @@ fn catalogue_rows(f: &Fixtures) -> Vec<Row> {
         untouched: vec![],
     });
     for (name, text, cause) in [
-        ("bad-event.txt", "0 down W\n1 jump\n", "line 2: unknown event 'jump'"),
-        ("back.txt", "3 down W\n1 up W\n", "line 2: tick 1 comes after tick 3"),
+        (
+            "bad-event.txt",
+            "0 down W\n1 jump\n",
+            "line 2: unknown event 'jump'",
+        ),
+        (
+            "back.txt",
+            "3 down W\n1 up W\n",
+            "line 2: tick 1 comes after tick 3",
+        ),
     ] {
         let script = f.at(name);
         std::fs::write(&script, text).unwrap();

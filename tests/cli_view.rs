@@ -21,7 +21,12 @@ fn cloister() -> PathBuf {
 /// `eyelight ARGS` under a fresh Xvfb server.
 fn under_xvfb(args: &[&str]) -> std::process::Output {
     Command::new("xvfb-run")
-        .args(["-a", "-s", "-screen 0 800x600x24", env!("CARGO_BIN_EXE_eyelight")])
+        .args([
+            "-a",
+            "-s",
+            "-screen 0 800x600x24",
+            env!("CARGO_BIN_EXE_eyelight"),
+        ])
         .args(args)
         .output()
         .unwrap_or_else(|e| {
@@ -116,7 +121,10 @@ fn a_scripted_walk_in_the_window_replays_through_run() {
     assert_eq!(keys.len(), 6);
     assert_eq!(s.ticks(), 6);
     let (p0, p5) = (keys[0].position, keys[5].position);
-    assert!(((p5[2] - p0[2]) + 3.0 * 0.25 * 1.4).abs() < 1e-6, "{p0:?} → {p5:?}");
+    assert!(
+        ((p5[2] - p0[2]) + 3.0 * 0.25 * 1.4).abs() < 1e-6,
+        "{p0:?} → {p5:?}"
+    );
     assert!((p5[0] - p0[0]).abs() < 1e-5 && p5[1] == p0[1]);
     let (Aim::YawPitch(y0, q0), Aim::YawPitch(y5, q5)) = (&keys[0].aim, &keys[5].aim) else {
         panic!("the recording's aim is not YawPitch");
@@ -126,7 +134,10 @@ fn a_scripted_walk_in_the_window_replays_through_run() {
     // The switches, as changes at their ticks' times.
     let c = &s.changes;
     assert_eq!(c.len(), 2, "{c:?}");
-    assert_eq!((c[0].t.ns(), c[0].freeze_adaptation), (500_000_000, Some(true)));
+    assert_eq!(
+        (c[0].t.ns(), c[0].freeze_adaptation),
+        (500_000_000, Some(true))
+    );
     assert_eq!((c[1].t.ns(), c[1].gi), (1_000_000_000, Some(false)));
 
     // `eyelight run` of the recorded walk: the same digests, the same frame.
@@ -145,10 +156,16 @@ fn a_scripted_walk_in_the_window_replays_through_run() {
     // while the walk goes on; without GI from tick 4, no VPL is looked up.
     let col = |name: &str| column(&out.join("stats.csv"), name);
     let cone = col("cone_cd_m2");
-    assert!(cone[1] != cone[0], "adaptation did not run before the freeze: {cone:?}");
+    assert!(
+        cone[1] != cone[0],
+        "adaptation did not run before the freeze: {cone:?}"
+    );
     assert!(cone[2..].iter().all(|c| *c == cone[1]), "{cone:?}");
     let vpls = col("vpls");
-    assert!(vpls[..4].iter().all(|v| v != "0") && vpls[4..] == ["0", "0"], "{vpls:?}");
+    assert!(
+        vpls[..4].iter().all(|v| v != "0") && vpls[4..] == ["0", "0"],
+        "{vpls:?}"
+    );
     let a = image::open(&shot).unwrap().to_rgb8();
     let b = image::open(out.join("frame_00005.png")).unwrap().to_rgb8();
     assert_eq!(a.dimensions(), (64, 36));
@@ -160,9 +177,15 @@ fn a_scripted_walk_in_the_window_replays_through_run() {
         .map(|(x, y)| x.abs_diff(*y))
         .max()
         .unwrap();
-    assert!(worst <= 1, "screenshot and replayed frame differ by {worst} codes");
+    assert!(
+        worst <= 1,
+        "screenshot and replayed frame differ by {worst} codes"
+    );
     // Not a blank frame: the crypt's lanterns show.
-    assert!(a.as_raw().iter().any(|&c| c > 16), "the screenshot is black");
+    assert!(
+        a.as_raw().iter().any(|&c| c > 16),
+        "the screenshot is black"
+    );
 }
 
 /// Switching indirect light off by a change gives the frames of a renderer
@@ -184,10 +207,10 @@ fn changes_switch_indirect_light_like_a_renderer_without_it() {
         Walkthrough::new(sc, scene, Box::new(r)).unwrap()
     };
     let change = |text: &str| -> Vec<eyelight::scene::scenario::StageChange> {
-        let t = format!(
-            "(scene: \"x.gltf\", duration: 1.0, changes: {text})"
-        );
-        Scenario::parse(&t, Path::new("changes.ron")).unwrap().changes
+        let t = format!("(scene: \"x.gltf\", duration: 1.0, changes: {text})");
+        Scenario::parse(&t, Path::new("changes.ron"))
+            .unwrap()
+            .changes
     };
     // Off at tick 1 (0.25 s), on again at tick 2.
     let switched_changes = change("[(t: 0.25, gi: false), (t: 0.5, gi: true)]");
@@ -202,8 +225,14 @@ fn changes_switch_indirect_light_like_a_renderer_without_it() {
         let px = |w: &Walkthrough| w.rendered().unwrap().pixels.clone();
         frames.push((px(&switched), px(&without), px(&with)));
     }
-    assert_ne!(frames[0].1, frames[0].2, "the LPV adds nothing to this view");
+    assert_ne!(
+        frames[0].1, frames[0].2,
+        "the LPV adds nothing to this view"
+    );
     assert_eq!(frames[0].0, frames[0].2, "tick 0: GI on");
-    assert_eq!(frames[1].0, frames[1].1, "tick 1: GI off is not the renderer without GI");
+    assert_eq!(
+        frames[1].0, frames[1].1,
+        "tick 1: GI off is not the renderer without GI"
+    );
     assert_eq!(frames[2].0, frames[2].2, "tick 2: GI on again");
 }

@@ -68,6 +68,10 @@ const BASE: &str = r#"(
         tonemap: (operator: "photographic", exposure_ev: 0.5),
         white_balance: (estimator: "grey-world", mask_emitters: true, downsample: 1, order: "balance-then-tonemap"),
     ),
+    changes: [
+        (t: 0.3, gi: false, operator: "agx"),
+        (t: 0.5, estimator: "shades-of-grey", freeze_adaptation: true),
+    ],
 )"#;
 
 /// The renderer of the test: the flat test renderer's frame times a colour
@@ -222,6 +226,8 @@ const CHANGES: &[(&str, &str, &str, Expect)] = &[
     // grey-edge at k = 2); a factor outside 1, 2, 4, 8 is refused.
     ("downsample", "downsample: 1", "downsample: 3", Expect::Refused("downsample")),
     ("order", "\"balance-then-tonemap\"", "\"integrated\"", Expect::Read),
+    ("changes", "(t: 0.3, gi: false, operator: \"agx\")", "(t: 0.4, gi: false, operator: \"agx\")", Expect::Read),
+    ("freeze_adaptation", "freeze_adaptation: true", "freeze_adaptation: false", Expect::Read),
 ];
 
 #[test]

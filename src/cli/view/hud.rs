@@ -69,7 +69,11 @@ pub fn lines(s: &Session) -> Vec<String> {
         format!(
             "adaptation {}{}, operator {}, estimator {}",
             st.adaptation.model.as_str(),
-            if sw.freeze_adaptation { " (frozen)" } else { "" },
+            if sw.freeze_adaptation {
+                " (frozen)"
+            } else {
+                ""
+            },
             sw.operator,
             sw.estimator.as_deref().unwrap_or("none")
         ),
@@ -91,7 +95,14 @@ pub fn draw(s: &Session, pixels: &mut [[u8; 3]], width: u32, height: u32) {
     let texts: Vec<(i32, i32, &str, crate::plot::Rgb)> = lines
         .iter()
         .enumerate()
-        .map(|(i, l)| (4, 3 + (i as u32 * LINE_PX) as i32, l.as_str(), [235, 235, 235]))
+        .map(|(i, l)| {
+            (
+                4,
+                3 + (i as u32 * LINE_PX) as i32,
+                l.as_str(),
+                [235, 235, 235],
+            )
+        })
         .collect();
     let flat = pixels.as_flattened_mut();
     // The font is committed and parses (a test draws with it); a failure

@@ -103,7 +103,11 @@ impl TickClock {
     pub fn due(&mut self, elapsed_ns: u64, step_ns: u64) -> u64 {
         let owed = self.owed_ns.saturating_add(elapsed_ns);
         let n = owed / step_ns.max(1);
-        self.owed_ns = if n > MAX_CATCH_UP { 0 } else { owed - n * step_ns };
+        self.owed_ns = if n > MAX_CATCH_UP {
+            0
+        } else {
+            owed - n * step_ns
+        };
         n.min(MAX_CATCH_UP)
     }
 }
@@ -154,7 +158,12 @@ impl Session {
             interp: Interp::Step,
         };
         let keys = CameraKeys::new(vec![key.clone()]).map_err(|e| anyhow::anyhow!("{e}"))?;
-        self.walk.world.resource_mut::<Script>().scenario.camera.keys = keys;
+        self.walk
+            .world
+            .resource_mut::<Script>()
+            .scenario
+            .camera
+            .keys = keys;
         self.keys.push(key);
         let r = self.walk.step()?;
         println!(
@@ -189,8 +198,7 @@ impl Session {
         match key {
             Key::Gi if self.base.stages.renderer.gi != Gi::Off => c.gi = Some(!now.gi),
             Key::Operator => {
-                c.operator =
-                    OperatorName::new(next(TONEMAP_OPERATORS, Some(&now.operator))).ok()
+                c.operator = OperatorName::new(next(TONEMAP_OPERATORS, Some(&now.operator))).ok()
             }
             Key::Estimator if now.estimator.is_some() => {
                 let filtered = ["general-grey-world", "grey-edge", "grey-edge-2"];
@@ -207,7 +215,13 @@ impl Session {
         if c.is_empty() {
             return;
         }
-        let changes = &mut self.walk.world.resource_mut::<Script>().into_inner().scenario.changes;
+        let changes = &mut self
+            .walk
+            .world
+            .resource_mut::<Script>()
+            .into_inner()
+            .scenario
+            .changes;
         let at = changes.partition_point(|x| x.t <= c.t);
         changes.insert(at, c);
     }
@@ -233,7 +247,9 @@ impl Session {
     /// Write [`Session::recorded`] to `path` atomically, checked to read
     /// back equal.
     pub fn write_recording(&self, path: &Path) -> Result<()> {
-        let s = self.recorded().with_context(|| format!("{}", path.display()))?;
+        let s = self
+            .recorded()
+            .with_context(|| format!("{}", path.display()))?;
         let text = format!(
             "// A walk recorded by `eyelight view`: one camera key per tick.\n{}\n",
             s.to_ron()
@@ -302,9 +318,7 @@ pub fn run(args: &ViewArgs) -> Result<ExitCode> {
     if args.ticks == Some(0) {
         bail!("--ticks 0: run at least one tick");
     }
-    let ticks = args
-        .ticks
-        .or(script.as_ref().map(|s| s.last_tick() + 1));
+    let ticks = args.ticks.or(script.as_ref().map(|s| s.last_tick() + 1));
     if let (Some(s), Some(n)) = (&shot, ticks) {
         if s.tick >= n {
             bail!(

@@ -254,7 +254,8 @@ impl Walker {
         };
         let fwd = [-sy * cp, sp, -cy * cp];
         let right = [cy, 0.0, -sy];
-        let axis = |pos: Key, neg: Key| self.holds(pos) as i32 as f64 - self.holds(neg) as i32 as f64;
+        let axis =
+            |pos: Key, neg: Key| self.holds(pos) as i32 as f64 - self.holds(neg) as i32 as f64;
         let f = axis(Key::Forward, Key::Back);
         let r = axis(Key::Right, Key::Left);
         let u = if self.fly {
@@ -262,18 +263,20 @@ impl Walker {
         } else {
             0.0
         };
-        let mut d = [0.0; 3];
-        for i in 0..3 {
-            d[i] = f * fwd[i] + r * right[i];
-        }
+        let mut d: [f64; 3] = std::array::from_fn(|i| f * fwd[i] + r * right[i]);
         d[1] += u;
         let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
         if len == 0.0 {
             return;
         }
-        let speed = WALK_M_S * if self.holds(Key::Run) { RUN_FACTOR } else { 1.0 };
-        for i in 0..3 {
-            self.position[i] += d[i] / len * speed * dt_s;
+        let speed = WALK_M_S
+            * if self.holds(Key::Run) {
+                RUN_FACTOR
+            } else {
+                1.0
+            };
+        for (p, d) in self.position.iter_mut().zip(d) {
+            *p += d / len * speed * dt_s;
         }
     }
 }
@@ -340,7 +343,11 @@ mod tests {
         w.apply(Event::Press(Key::Fly));
         w.apply(Event::Down(Key::Forward));
         w.advance(1.0);
-        assert!((w.position[1] - 1.4 * 0.5).abs() < 1e-12, "{:?}", w.position);
+        assert!(
+            (w.position[1] - 1.4 * 0.5).abs() < 1e-12,
+            "{:?}",
+            w.position
+        );
         w.apply(Event::Press(Key::Fly));
         w.apply(Event::Down(Key::Up));
         let y = w.position[1];

@@ -505,7 +505,8 @@ impl ApplicationHandler for App {
             WindowEvent::CursorMoved { position, .. } => {
                 let now = (position.x, position.y);
                 if let (Some(was), true, None) = (self.cursor, self.dragging, &self.script) {
-                    self.pending.push(Event::Mouse(now.0 - was.0, now.1 - was.1));
+                    self.pending
+                        .push(Event::Mouse(now.0 - was.0, now.1 - was.1));
                 }
                 self.cursor = Some(now);
             }

@@ -217,7 +217,10 @@ impl Walkthrough {
         let s = script
             .scenario
             .switches_at(tick.saturating_mul(clock.clock.step_ns));
-        self.world.non_send_mut::<RendererSlot>().0.set_indirect(s.gi);
+        self.world
+            .non_send_mut::<RendererSlot>()
+            .0
+            .set_indirect(s.gi);
         let mut eye = self.world.non_send_mut::<EyeSlot>();
         let e = &mut eye.0;
         e.set_operator(&s.operator).context("changes")?;

@@ -417,8 +417,9 @@ impl Eye {
             anyhow::bail!("estimator '{estimator}': the eye has no white balance to change");
         }
         let mut wb = self.made.wb.clone();
-        wb.estimator =
-            Some(eyelight_scene::scenario::EstimatorName::new(estimator).map_err(anyhow::Error::msg)?);
+        wb.estimator = Some(
+            eyelight_scene::scenario::EstimatorName::new(estimator).map_err(anyhow::Error::msg)?,
+        );
         let m = &self.made;
         let fresh = Eye::new(&m.model, &m.operator, m.exposure_ev, &wb)?;
         self.source = fresh.source;
