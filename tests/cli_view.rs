@@ -78,10 +78,12 @@ fn a_scripted_walk_in_the_window_replays_through_run() {
     let script = common::tmp("cli-view", "walk.txt");
     // W held over the steps into ticks 1, 2 and 3 (released before tick
     // 4); then, at tick 4, a look 50 px right and 20 px up. P freezes
-    // adaptation from tick 2, G turns indirect light off from tick 4.
+    // adaptation from tick 2, B changes the estimator from tick 3 (the
+    // cloister's shades-of-grey → the next of `eyelight balance`'s list,
+    // general-grey-world), G turns indirect light off from tick 4.
     std::fs::write(
         &script,
-        "# forward, freeze, stop, look, no GI\n0 down W\n2 press P\n4 up W\n4 mouse 50 -20\n4 press g\n",
+        "# forward, freeze, stop, look, no GI\n0 down W\n2 press P\n3 press B\n4 up W\n4 mouse 50 -20\n4 press g\n",
     )
     .unwrap();
     let walk = common::tmp("cli-view", "walk.ron");
@@ -133,12 +135,17 @@ fn a_scripted_walk_in_the_window_replays_through_run() {
 
     // The switches, as changes at their ticks' times.
     let c = &s.changes;
-    assert_eq!(c.len(), 2, "{c:?}");
+    assert_eq!(c.len(), 3, "{c:?}");
     assert_eq!(
         (c[0].t.ns(), c[0].freeze_adaptation),
         (500_000_000, Some(true))
     );
-    assert_eq!((c[1].t.ns(), c[1].gi), (1_000_000_000, Some(false)));
+    let estimator = c[1].estimator.as_ref().map(|e| e.as_str());
+    assert_eq!(
+        (c[1].t.ns(), estimator),
+        (750_000_000, Some("general-grey-world"))
+    );
+    assert_eq!((c[2].t.ns(), c[2].gi), (1_000_000_000, Some(false)));
 
     // `eyelight run` of the recorded walk: the same digests, the same frame.
     let out = common::tmp("cli-view", "replay");

@@ -70,7 +70,7 @@ const BASE: &str = r#"(
     ),
     changes: [
         (t: 0.3, gi: false, operator: "agx"),
-        (t: 0.5, estimator: "shades-of-grey", freeze_adaptation: true),
+        (t: 0.5, freeze_adaptation: true),
     ],
 )"#;
 
