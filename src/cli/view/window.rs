@@ -77,8 +77,18 @@ pub fn show(
     script: Option<InputScript>,
     make: impl FnOnce(GpuContext) -> Result<Session>,
 ) -> Result<ExitCode> {
+    // winit's own message for this case names its source file; say it plainly.
+    if std::env::var_os("DISPLAY").is_none_or(|d| d.is_empty()) {
+        anyhow::bail!(
+            "cannot open a window: DISPLAY is not set (an X display is needed: run under \
+             xvfb-run, or set DISPLAY)"
+        );
+    }
     let event_loop = EventLoop::new().map_err(|e| {
-        anyhow!("cannot open a window: {e} (an X display is needed: set DISPLAY, or run under xvfb-run)")
+        anyhow!(
+            "cannot open a window on DISPLAY={}: {e}",
+            std::env::var("DISPLAY").unwrap_or_default()
+        )
     })?;
     event_loop.set_control_flow(ControlFlow::Poll);
     let (ctx, instance, adapter) = GpuContext::with_instance()?;
