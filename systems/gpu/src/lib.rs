@@ -59,7 +59,7 @@ pub const SHADERS: &[(&str, &str)] = &[
     ("inject/inject.wgsl", inject::INJECT_SHADER),
     ("inject/samples.wgsl", inject::samples::SAMPLES_SHADER),
     ("lpv/lookup.wgsl", lpv::LOOKUP_SHADER),
-    ("lpv/pack.wgsl", lpv::lookup::PACK_SHADER),
+    ("lpv/prepare.wgsl", lpv::PREPARE_SHADER),
     ("lpv/propagate.wgsl", lpv::PROPAGATE_SHADER),
     ("rsm/camera.wgsl", rsm::CAMERA_SHADER),
     ("rsm/pack.wgsl", rsm::PACK_SHADER),

@@ -3,9 +3,9 @@
 //! the propagated cascades, and the reflected luminance `ρ·E/π` (cd/m²) added to the direct
 //! frame and kept alone in [`LpvLookupPass::indirect`].
 //!
-//! The cascades' accumulators are repacked into one buffer each time they change
-//! (`pack.wgsl`: one `vec4` per cascade, cell and colour, so a trilinear corner is three 16-byte
-//! loads instead of twelve scalar ones from planes `N³` apart; a copy, the same bits). Tolerance against the CPU: the same f32 expressions in the same order; a
+//! The cascades' accumulators are copied into one buffer each time they change (the
+//! propagation writes them packed: one `vec4` per cascade, cell and colour, so a trilinear
+//! corner is three 16-byte loads instead of twelve scalar ones from planes `N³` apart). Tolerance against the CPU: the same f32 expressions in the same order; a
 //! device may fuse multiply-adds, so values agree to a few ulps of the largest term
 //! (`tests/gi.rs` states the bound).
 
@@ -26,9 +26,6 @@ pub const LOOKUP_SHADER: &str = concat!(
     include_str!("lookup.wgsl"),
     include_str!("../direct/position.wgsl")
 );
-
-/// The repacking of the accumulators into the lookup's layout.
-pub const PACK_SHADER: &str = include_str!("pack.wgsl");
 
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
@@ -51,10 +48,6 @@ pub struct LpvLookupPass {
     compose_pipeline: wgpu::ComputePipeline,
     indirect: wgpu::Buffer,
     size: (u32, u32),
-    pack_layout: wgpu::BindGroupLayout,
-    pack_pipeline: wgpu::ComputePipeline,
-    /// Per cascade: `(N, k, 0, 0)`, written once.
-    pack_params: Vec<wgpu::Buffer>,
     /// Bit k: cascade k is looked up (set by [`Self::encode_volumes_active`]).
     active: AtomicU32,
 }
@@ -112,28 +105,7 @@ impl LpvLookupPass {
                     storage_entry(11, S::COMPUTE, false),
                 ],
             );
-            let (pack_layout, pk) = layouts(
-                d,
-                "lpv pack",
-                &[
-                    uniform_entry(0, S::COMPUTE),
-                    storage_entry(1, S::COMPUTE, true),
-                    storage_entry(2, S::COMPUTE, false),
-                ],
-            );
-            let pack_module = shader(d, "lpv/pack.wgsl", PACK_SHADER);
-            let pack_params = (0..count as u32)
-                .map(|k| {
-                    let b = buf("lpv pack params", 16, U::UNIFORM | U::COPY_DST);
-                    ctx.queue
-                        .write_buffer(&b, 0, bytemuck::cast_slice(&[n, k, 0, 0]));
-                    b
-                })
-                .collect();
             LpvLookupPass {
-                pack_pipeline: compute_pipeline(d, "lpv pack", &pk, &pack_module, "pack_volume"),
-                pack_layout,
-                pack_params,
                 active: AtomicU32::new((1u32 << count) - 1),
                 n,
                 count,
@@ -157,7 +129,7 @@ impl LpvLookupPass {
         })
     }
 
-    /// Records the repacking of `lpv`'s accumulators into the lookup's volume buffer and writes the
+    /// Records the copy of `lpv`'s (packed) accumulators into the lookup's volume buffer and writes the
     /// grid of `cascades` (call after each propagation, or when the cascades move).
     pub fn encode_volumes(
         &self,
@@ -198,7 +170,6 @@ impl LpvLookupPass {
         self.active.store(mask, Ordering::Relaxed);
         self.write_grid(ctx, cascades, options, 0)?;
         let len = 12 * (self.n as u64).pow(3) * 4;
-        let mut groups = Vec::with_capacity(self.count);
         for k in 0..self.count {
             let acc = lpv.accumulator(k).ok_or_else(|| {
                 GpuError::Unsupported(format!("the propagation pass has no cascade {k}"))
@@ -209,24 +180,9 @@ impl LpvLookupPass {
                     acc.size()
                 )));
             }
-            if !on(k) {
-                continue;
+            if on(k) {
+                enc.copy_buffer_to_buffer(acc, 0, &self.volumes, k as u64 * len, len);
             }
-            groups.push(buffer_group(
-                &ctx.device,
-                "lpv pack",
-                &self.pack_layout,
-                &[&self.pack_params[k], acc, &self.volumes],
-            ));
-        }
-        let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-            label: Some("lpv pack"),
-            timestamp_writes: None,
-        });
-        pass.set_pipeline(&self.pack_pipeline);
-        for g in &groups {
-            pass.set_bind_group(0, g, &[]);
-            pass.dispatch_workgroups(self.n.pow(3).div_ceil(64), 1, 1);
         }
         Ok(())
     }

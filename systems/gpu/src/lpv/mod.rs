@@ -40,6 +40,9 @@ pub use lookup::{LpvLookupPass, LOOKUP_SHADER};
 
 use crate::context::new_buffer;
 use crate::context::{GpuContext, GpuError};
+use crate::direct::pipeline::{
+    compute_pipeline, layouts, shader, storage_entry, texture_entry_dim, uniform_entry,
+};
 use bytemuck::{Pod, Zeroable};
 use eyelight_lpv::propagate::{
     FRONT_SOLID_ANGLE, NEIGHBOURS, SIDE_AXIAL, SIDE_LATERAL, SIDE_SOLID_ANGLE,
@@ -49,6 +52,9 @@ use eyelight_lpv::{GeometryVolume, PropagationOptions, ShVolume};
 
 /// The propagation shader.
 pub const PROPAGATE_SHADER: &str = include_str!("propagate.wgsl");
+
+/// The once-per-propagation seed and face transmittances.
+pub const PREPARE_SHADER: &str = include_str!("prepare.wgsl");
 
 /// Largest cells per axis a cascade may have (`12·N³` f32 = 96 MiB at 128).
 pub const MAX_RESOLUTION: u32 = 128;
@@ -114,17 +120,19 @@ fn transfers() -> [Transfer; 6] {
 struct Cascade {
     n: u32,
     injected: wgpu::Buffer,
-    ping: wgpu::Buffer,
-    pong: wgpu::Buffer,
+    /// The steps' light volumes (padded, `propagate.wgsl`) and sums, ping-pong.
+    light: [wgpu::Texture; 2],
+    sums: [wgpu::Texture; 2],
+    /// The accumulated volume, packed: colour `c` of cell `i` at `vec4` `3·i + c`.
     acc: wgpu::Buffer,
     gv: wgpu::Buffer,
     params_first: wgpu::Buffer,
     params_rest: wgpu::Buffer,
-    /// Bind groups: first step (injected copy → pong, no occlusion), later steps pong → ping
-    /// and ping → pong.
-    first: wgpu::BindGroup,
-    from_pong: wgpu::BindGroup,
-    from_ping: wgpu::BindGroup,
+    /// The seed and transmittance dispatches.
+    prepare: wgpu::BindGroup,
+    /// Steps: `steps[first][from]`: `first` = 1 on the first (unoccluded) step, reading
+    /// `light[from]` and `sums[from]`, writing the other pair.
+    steps: [[wgpu::BindGroup; 2]; 2],
     /// Whether the uploaded geometry volume blocks anything.
     has_geometry: bool,
 }
@@ -133,82 +141,109 @@ struct Cascade {
 /// next (like `eyelight_lpv::Propagator`).
 pub struct LpvPropagationPass {
     cascades: Vec<Cascade>,
-    pipeline: wgpu::ComputePipeline,
-    /// The once-per-propagation face transmittances (`transmittances` entry point).
+    /// A step that keeps its light and sum in textures, and the last step, which writes the
+    /// packed accumulator.
+    step_pipeline: wgpu::ComputePipeline,
+    last_pipeline: wgpu::ComputePipeline,
+    /// The injected volume into the first step's textures and the accumulator.
+    seed_pipeline: wgpu::ComputePipeline,
+    /// The once-per-propagation face transmittances.
     transmit_pipeline: wgpu::ComputePipeline,
+}
+
+/// A 3D `rgba32float` texture of `w × h × d` texels that the passes read and write.
+fn volume_texture(d: &wgpu::Device, label: &str, w: u32, h: u32, depth: u32) -> wgpu::Texture {
+    d.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d {
+            width: w,
+            height: h,
+            depth_or_array_layers: depth,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D3,
+        format: wgpu::TextureFormat::Rgba32Float,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING
+            | wgpu::TextureUsages::STORAGE_BINDING
+            | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    })
 }
 
 impl LpvPropagationPass {
     /// Buffers and pipeline for cascades of `resolutions` cells per axis, finest first.
     /// Errors on an empty list, a resolution outside `1..=`[`MAX_RESOLUTION`], or one whose
-    /// buffers exceed the device's storage-binding limit.
+    /// buffers exceed the device's storage-binding or 3D-texture limits.
     pub fn new(ctx: &GpuContext, resolutions: &[u32]) -> Result<LpvPropagationPass, GpuError> {
         if resolutions.is_empty() {
             return Err(GpuError::Unsupported(
                 "an LPV propagation pass with no cascade".into(),
             ));
         }
-        let limit = ctx.device.limits().max_storage_buffer_binding_size;
+        let limits = ctx.device.limits();
+        let limit = limits.max_storage_buffer_binding_size;
+        let tex = limits.max_texture_dimension_3d;
         for &n in resolutions {
             let bytes = 12 * (n as u64).pow(3) * 4;
-            if n == 0 || n > MAX_RESOLUTION || bytes > limit {
+            if n == 0 || n > MAX_RESOLUTION || bytes > limit || 8 * n > tex {
                 return Err(GpuError::Unsupported(format!(
-                    "an LPV cascade of {n}³ cells: resolution must be in 1..={MAX_RESOLUTION} \
-                     and 12·N³ f32 within this device's {limit}-byte storage binding limit"
+                    "an LPV cascade of {n}³ cells: resolution must be in 1..={MAX_RESOLUTION}, \
+                     12·N³ f32 within this device's {limit}-byte storage binding limit and \
+                     8·N texels within its 3D texture limit of {tex}"
                 )));
             }
         }
         let d = &ctx.device;
         ctx.checked(|| {
-            let module = d.create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some("lpv/propagate.wgsl"),
-                source: wgpu::ShaderSource::Wgsl(PROPAGATE_SHADER.into()),
-            });
-            let entry = |binding, ty| wgpu::BindGroupLayoutEntry {
+            use wgpu::ShaderStages as S;
+            let step_module = shader(d, "lpv/propagate.wgsl", PROPAGATE_SHADER);
+            let prepare_module = shader(d, "lpv/prepare.wgsl", PREPARE_SHADER);
+            let sampled = |binding| {
+                texture_entry_dim(
+                    binding,
+                    wgpu::TextureSampleType::Float { filterable: false },
+                    wgpu::TextureViewDimension::D3,
+                )
+            };
+            let written = |binding| wgpu::BindGroupLayoutEntry {
                 binding,
-                visibility: wgpu::ShaderStages::COMPUTE,
-                ty,
+                visibility: S::COMPUTE,
+                ty: wgpu::BindingType::StorageTexture {
+                    access: wgpu::StorageTextureAccess::WriteOnly,
+                    format: wgpu::TextureFormat::Rgba32Float,
+                    view_dimension: wgpu::TextureViewDimension::D3,
+                },
                 count: None,
             };
-            let uniform = wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Uniform,
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            };
-            let storage = |read_only| wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Storage { read_only },
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            };
-            let layout = d.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                label: Some("lpv propagate"),
-                entries: &[
-                    entry(0, uniform),
-                    entry(1, uniform),
-                    entry(2, storage(true)),
-                    entry(3, storage(false)),
-                    entry(4, storage(false)),
-                    entry(5, storage(true)),
-                    entry(6, storage(false)),
+            let (step_layout, sl) = layouts(
+                d,
+                "lpv propagate",
+                &[
+                    uniform_entry(0, S::COMPUTE),
+                    uniform_entry(1, S::COMPUTE),
+                    sampled(2),
+                    sampled(3),
+                    sampled(4),
+                    written(5),
+                    written(6),
+                    storage_entry(7, S::COMPUTE, false),
                 ],
-            });
-            let pipeline_layout = d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("lpv propagate"),
-                bind_group_layouts: &[Some(&layout)],
-                immediate_size: 0,
-            });
-            let make = |entry: &str| {
-                d.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                    label: Some("lpv propagate"),
-                    layout: Some(&pipeline_layout),
-                    module: &module,
-                    entry_point: Some(entry),
-                    compilation_options: Default::default(),
-                    cache: None,
-                })
-            };
-            let pipeline = make("propagate");
-            let transmit_pipeline = make("transmittances");
+            );
+            let (prepare_layout, pl) = layouts(
+                d,
+                "lpv prepare",
+                &[
+                    uniform_entry(0, S::COMPUTE),
+                    uniform_entry(1, S::COMPUTE),
+                    storage_entry(2, S::COMPUTE, true),
+                    storage_entry(3, S::COMPUTE, true),
+                    written(4),
+                    written(5),
+                    storage_entry(6, S::COMPUTE, false),
+                    written(7),
+                ],
+            );
             use wgpu::BufferUsages as U;
             let buf = |label, size, usage| new_buffer(d, label, size, usage);
             let table = transfers();
@@ -226,55 +261,105 @@ impl LpvPropagationPass {
                     let gv_bytes = 4 * (n as u64 + 1).pow(3) * 4;
                     let rw = U::STORAGE | U::COPY_SRC | U::COPY_DST;
                     let injected = buf("lpv injected", bytes, rw);
-                    let ping = buf("lpv ping", bytes, rw);
-                    let pong = buf("lpv pong", bytes, rw);
                     let acc = buf("lpv accumulator", bytes, rw);
                     let gv = buf("lpv geometry volume", gv_bytes, rw);
-                    let trans = buf(
-                        "lpv face transmittances",
-                        30 * (n as u64).pow(3) * 4,
-                        U::STORAGE,
-                    );
+                    let p = n + 2;
+                    let light = [0, 1].map(|_| volume_texture(d, "lpv light", p, p, 3 * p));
+                    let sums = [0, 1].map(|_| volume_texture(d, "lpv sum", n, n, 3 * n));
+                    let trans = volume_texture(d, "lpv face transmittances", n, n, 8 * n);
+                    let view = |t: &wgpu::Texture| t.create_view(&Default::default());
+                    let light_views = light.each_ref().map(view);
+                    let sum_views = sums.each_ref().map(view);
+                    let trans_view = view(&trans);
                     let params = || buf("lpv params", 16, U::UNIFORM | U::COPY_DST);
                     let (params_first, params_rest) = (params(), params());
-                    let group = |p: &wgpu::Buffer, s: &wgpu::Buffer, t: &wgpu::Buffer| {
-                        let res = [p, &transfer, s, t, &acc, &gv, &trans];
-                        let entries: Vec<wgpu::BindGroupEntry> = res
-                            .iter()
-                            .enumerate()
-                            .map(|(i, b)| wgpu::BindGroupEntry {
-                                binding: i as u32,
-                                resource: b.as_entire_binding(),
-                            })
-                            .collect();
+                    let group = |label, layout, resources: [wgpu::BindingResource; 8]| {
+                        let entries = resources.map({
+                            let mut binding = 0;
+                            move |resource| {
+                                binding += 1;
+                                wgpu::BindGroupEntry {
+                                    binding: binding - 1,
+                                    resource,
+                                }
+                            }
+                        });
                         d.create_bind_group(&wgpu::BindGroupDescriptor {
-                            label: Some("lpv propagate"),
-                            layout: &layout,
+                            label: Some(label),
+                            layout,
                             entries: &entries,
                         })
                     };
+                    use wgpu::BindingResource::TextureView as T;
+                    let prepare = group(
+                        "lpv prepare",
+                        &prepare_layout,
+                        [
+                            params_rest.as_entire_binding(),
+                            transfer.as_entire_binding(),
+                            injected.as_entire_binding(),
+                            gv.as_entire_binding(),
+                            T(&light_views[0]),
+                            T(&sum_views[0]),
+                            acc.as_entire_binding(),
+                            T(&trans_view),
+                        ],
+                    );
+                    let step = |params: &wgpu::Buffer, from: usize| {
+                        group(
+                            "lpv propagate",
+                            &step_layout,
+                            [
+                                params.as_entire_binding(),
+                                transfer.as_entire_binding(),
+                                T(&light_views[from]),
+                                T(&sum_views[from]),
+                                T(&trans_view),
+                                T(&light_views[1 - from]),
+                                T(&sum_views[1 - from]),
+                                acc.as_entire_binding(),
+                            ],
+                        )
+                    };
+                    let steps = [
+                        [step(&params_rest, 0), step(&params_rest, 1)],
+                        [step(&params_first, 0), step(&params_first, 1)],
+                    ];
                     Cascade {
                         n,
-                        first: group(&params_first, &ping, &pong),
-                        from_pong: group(&params_rest, &pong, &ping),
-                        from_ping: group(&params_rest, &ping, &pong),
                         injected,
-                        ping,
-                        pong,
+                        light,
+                        sums,
                         acc,
                         gv,
                         params_first,
                         params_rest,
+                        prepare,
+                        steps,
                         has_geometry: false,
                     }
                 })
                 .collect::<Vec<_>>();
-            // A fresh geometry buffer is zero (wgpu clears new buffers): no blocking until
-            // `upload` gives one.
+            // A fresh geometry buffer is zero (wgpu clears new buffers and textures, so the
+            // light textures' padding is zero and stays so: no pass writes it).
             LpvPropagationPass {
                 cascades,
-                pipeline,
-                transmit_pipeline,
+                step_pipeline: compute_pipeline(d, "lpv propagate", &sl, &step_module, "propagate"),
+                last_pipeline: compute_pipeline(
+                    d,
+                    "lpv propagate last",
+                    &sl,
+                    &step_module,
+                    "propagate_last",
+                ),
+                seed_pipeline: compute_pipeline(d, "lpv seed", &pl, &prepare_module, "seed"),
+                transmit_pipeline: compute_pipeline(
+                    d,
+                    "lpv transmittances",
+                    &pl,
+                    &prepare_module,
+                    "transmittances",
+                ),
             }
         })
     }
@@ -371,51 +456,63 @@ impl LpvPropagationPass {
             let occ = options.occlusion && c.has_geometry;
             ctx.queue
                 .write_buffer(&c.params_rest, 0, bytemuck::bytes_of(&params(occ)));
-            let bytes = c.injected.size();
-            enc.copy_buffer_to_buffer(&c.injected, 0, &c.ping, 0, bytes);
-            enc.copy_buffer_to_buffer(&c.injected, 0, &c.acc, 0, bytes);
-        }
-        if options.iterations == 0 || !(0..self.cascades.len()).any(on) {
-            return Ok(());
         }
         let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some("lpv propagate"),
             timestamp_writes: None,
         });
+        let groups = |c: &Cascade| {
+            let g = c.n.div_ceil(GROUP);
+            (g, g, c.n)
+        };
+        // Every cascade's injected volume into its first step's textures and its
+        // accumulator (the result of a cascade that does not propagate).
+        pass.set_pipeline(&self.seed_pipeline);
+        for c in &self.cascades {
+            pass.set_bind_group(0, &c.prepare, &[]);
+            let (x, y, z) = groups(c);
+            pass.dispatch_workgroups(x, y, z);
+        }
+        if options.iterations == 0 {
+            return Ok(());
+        }
         // The face transmittances, once per propagation, for the cascades whose later steps
         // are occluded (they read them from the second step on).
         if options.occlusion && options.iterations > 1 {
             pass.set_pipeline(&self.transmit_pipeline);
             for (k, c) in self.cascades.iter().enumerate() {
                 if on(k) && c.has_geometry {
-                    pass.set_bind_group(0, &c.from_pong, &[]);
-                    let g = c.n.div_ceil(GROUP);
-                    pass.dispatch_workgroups(g, g, c.n);
+                    pass.set_bind_group(0, &c.prepare, &[]);
+                    let (x, y, z) = groups(c);
+                    pass.dispatch_workgroups(x, y, z);
                 }
             }
         }
-        pass.set_pipeline(&self.pipeline);
         // Each dispatch is its own synchronisation scope: step i + 1 sees step i's writes.
         for it in 0..options.iterations {
+            let last = it + 1 == options.iterations;
+            pass.set_pipeline(if last {
+                &self.last_pipeline
+            } else {
+                &self.step_pipeline
+            });
             for (k, c) in self.cascades.iter().enumerate() {
                 if !on(k) {
                     continue;
                 }
-                let group = match it {
-                    0 => &c.first,
-                    i if i % 2 == 1 => &c.from_pong,
-                    _ => &c.from_ping,
-                };
-                pass.set_bind_group(0, group, &[]);
-                let g = c.n.div_ceil(GROUP);
-                pass.dispatch_workgroups(g, g, c.n);
+                let first = (it == 0) as usize;
+                pass.set_bind_group(0, &c.steps[first][it as usize % 2], &[]);
+                let (x, y, z) = groups(c);
+                pass.dispatch_workgroups(x, y, z);
             }
         }
         Ok(())
     }
 
-    /// The accumulator of cascade `cascade` (`12·N³` f32 in the specification's layout,
-    /// `STORAGE | COPY_SRC | COPY_DST`), for the passes that read the indirect light.
+    /// The accumulator of cascade `cascade`, packed: `12·N³` f32 as one `vec4` per cell and
+    /// colour, colour `c` of cell `(z·N + y)·N + x` at `vec4` `3·cell + c` (the lookup's
+    /// layout; [`Self::read_accumulated`] returns the specification's), `STORAGE | COPY_SRC |
+    /// COPY_DST`, for the passes that read the indirect light.
     pub fn accumulator(&self, cascade: usize) -> Option<&wgpu::Buffer> {
         self.cascades.get(cascade).map(|c| &c.acc)
     }
@@ -503,21 +600,60 @@ impl LpvPropagationPass {
             .iter()
             .map(|c| {
                 let bytes = ctx.read_buffer(&c.acc, c.acc.size())?;
+                let packed: &[f32] = bytemuck::cast_slice(&bytes);
+                let n3 = (c.n as usize).pow(3);
                 let mut v = ShVolume::new(c.n);
-                v.as_mut_slice()
-                    .copy_from_slice(bytemuck::cast_slice::<u8, f32>(&bytes));
+                // Packed `(cell, colour, coefficient)` to planar `(colour, coefficient, cell)`.
+                for (plane, dst) in v.as_mut_slice().chunks_exact_mut(n3).enumerate() {
+                    for (cell, d) in dst.iter_mut().enumerate() {
+                        *d = packed[12 * cell + plane];
+                    }
+                }
                 Ok(v)
             })
             .collect()
     }
 
-    /// Fills every cascade's accumulator and ping-pong buffers with `value` (a sentinel such
-    /// as NaN, so that a cell the pass fails to write shows in a test).
+    /// Fills every cascade's accumulator and the interior of its light and sum textures with
+    /// `value` (a sentinel such as NaN, so that a cell the pass fails to write shows in a
+    /// test; the light textures' zero padding is kept).
     pub fn fill(&self, ctx: &GpuContext, value: f32) {
         for c in &self.cascades {
             let words = vec![value; (c.acc.size() / 4) as usize];
-            for b in [&c.acc, &c.ping, &c.pong] {
-                ctx.queue.write_buffer(b, 0, bytemuck::cast_slice(&words));
+            ctx.queue
+                .write_buffer(&c.acc, 0, bytemuck::cast_slice(&words));
+            let n = c.n;
+            // One colour slab: N³ texels of 4 f32, the first `12·N³ / 3` words.
+            let slab = &words[..(4 * n.pow(3)) as usize];
+            for colour in 0..3 {
+                let write = |t: &wgpu::Texture, origin: wgpu::Origin3d| {
+                    ctx.queue.write_texture(
+                        wgpu::TexelCopyTextureInfo {
+                            texture: t,
+                            mip_level: 0,
+                            origin,
+                            aspect: wgpu::TextureAspect::All,
+                        },
+                        bytemuck::cast_slice(slab),
+                        wgpu::TexelCopyBufferLayout {
+                            offset: 0,
+                            bytes_per_row: Some(16 * n),
+                            rows_per_image: Some(n),
+                        },
+                        wgpu::Extent3d {
+                            width: n,
+                            height: n,
+                            depth_or_array_layers: n,
+                        },
+                    )
+                };
+                for t in &c.light {
+                    let z = 1 + colour * (n + 2);
+                    write(t, wgpu::Origin3d { x: 1, y: 1, z });
+                }
+                for t in &c.sums {
+                    write(t, wgpu::Origin3d { x: 0, y: 0, z: colour * n });
+                }
             }
         }
     }

@@ -2,19 +2,19 @@
 // Light Propagation Volumes for Real-Time Indirect Illumination", I3D 2010, §5.2-5.3): every
 // invocation owns one destination cell, reads its six axial neighbours in the fixed order
 // +x, −x, +y, −y, +z, −z, sends each neighbour's light through the destination's five faces
-// (front and four sides, exact solid angles) and writes the cell's 12 coefficients to `dst`
-// and adds them to `acc`. No atomics, no shared memory: the same bits on every rerun.
+// (front and four sides, exact solid angles), writes the cell's 12 coefficients to `dst` and
+// the accumulated sum `acc_in + step` to `acc_out` (the last step: to the packed accumulator
+// buffer `acc`). No atomics, no shared memory: the same bits on every rerun.
 //
-// The 30 face transmittances per cell depend only on the geometry volume, so they are computed
-// once per propagation (`transmittances`, into `trans`) and each occluded step reads 5 per
-// neighbour instead of interpolating 16 geometry-volume values. The step keeps its 12 sums in
-// three vec4 registers (one per colour) with a fixed coefficient permutation per axis, so no
-// local array is indexed at run time (on lavapipe such an array lives in memory).
-//
-// Buffers (flat f32, x fastest, the layout of eyelight-lpv's `ShVolume` / `GeometryVolume`):
-// light volume index (4·colour + coefficient)·N³ + (z·N + y)·N + x; geometry volume
-// coefficient·M³ + (z·M + y)·M + x with M = N + 1, cell (x, y, z) centred on light-cell corner
-// (x, y, z). SH order (c₀, −c₁y, c₁z, −c₁x).
+// Layout for lavapipe (the crate documentation of `lpv` gives the measurements): the light
+// volumes are 3D `rgba32float` textures, one texel per (cell, colour) holding the colour's four
+// SH coefficients (c₀, −c₁y, c₁z, −c₁x), colour c in z-slab c. A texel fetch is one gathered
+// 16-byte load per lane, where a storage-buffer load is a per-lane loop with a bounds branch.
+// `src` and `dst` are padded by one zero cell on every side ((N+2)³ per slab), so the six
+// sources need no bounds test: outside the grid a source is 0 and sends exactly +0 (the CPU's
+// zero padding). The 30 face transmittances per cell come from `prepare.wgsl` (computed once
+// per propagation) as 8 texels: texel nb (0..5) holds neighbour nb's four side faces, texels
+// 6 and 7 the six front faces.
 //
 // The per-neighbour constants (`transfers`) come from the Rust side, computed with the same
 // f32 expressions as the CPU specification, so only the order of evaluation on the device (and
@@ -25,7 +25,7 @@ struct Params {
     n: u32,
     // 1: clamp each face's source intensity at 0 (the paper's max(0, ·)).
     clamp: u32,
-    // 1: attenuate by the geometry volume's face transmittance (never on the first step).
+    // 1: attenuate by the face transmittances (never on the first step).
     occlusion: u32,
     _pad: u32,
 }
@@ -43,13 +43,16 @@ struct Transfer {
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<uniform> transfers: array<Transfer, 6>;
-@group(0) @binding(2) var<storage, read> src: array<f32>;
-@group(0) @binding(3) var<storage, read_write> dst: array<f32>;
-@group(0) @binding(4) var<storage, read_write> acc: array<f32>;
-@group(0) @binding(5) var<storage, read> gv: array<f32>;
-// Face transmittances: neighbour nb, face f of cell c at (5·nb + f)·N³ + c (1 where the
-// source lies outside the grid; never read there).
-@group(0) @binding(6) var<storage, read_write> trans: array<f32>;
+// The previous step's light, padded: cell (x, y, z) of colour c at (x+1, y+1, c·(N+2) + z+1).
+@group(0) @binding(2) var src: texture_3d<f32>;
+// The sum so far: cell (x, y, z) of colour c at (x, y, c·N + z).
+@group(0) @binding(3) var acc_in: texture_3d<f32>;
+// Face transmittances of cell (x, y, z): texel j at (x, y, j·N + z).
+@group(0) @binding(4) var trans: texture_3d<f32>;
+@group(0) @binding(5) var dst: texture_storage_3d<rgba32float, write>;
+@group(0) @binding(6) var acc_out: texture_storage_3d<rgba32float, write>;
+// The last step's sum, packed: colour c of cell index (z·N + y)·N + x at 3·cell + c.
+@group(0) @binding(7) var<storage, read_write> acc: array<vec4<f32>>;
 
 // c₀ = 1/(2√π), rounded once to f32 (eyelight-lpv's SH_C0).
 const SH_C0: f32 = 0.2820948;
@@ -65,88 +68,22 @@ const NEIGHBOURS = array<vec3<i32>, 6>(
 );
 const AXES = array<u32, 6>(0u, 0u, 1u, 1u, 2u, 2u);
 
-// The blocking SH coefficient `coeff` interpolated at the centre of the lower face along
-// `axis` of light cell `cell`: the mean of the four GV cells at the face's corners, summed
-// in the order (0,0), (1,0), (0,1), (1,1) over the axes (axis+1, axis+2) mod 3.
-fn face_blocking(axis: u32, cell: vec3<u32>, coeff: u32) -> f32 {
-    let m = params.n + 1u;
-    let strides = vec3<u32>(1u, m, m * m);
-    let ob = strides[(axis + 1u) % 3u];
-    let oc = strides[(axis + 2u) % 3u];
-    let c = coeff * m * m * m + (cell.z * m + cell.y) * m + cell.x;
-    return 0.25 * (((gv[c] + gv[c + ob]) + gv[c + oc]) + gv[c + ob + oc]);
-}
-
-// Face transmittance 1 − clamp(c₀·b₀ + |c₁·g·ω_f|, 0, 1): the two-sided blocking potential.
-fn transmit(c: f32, v: f32) -> f32 {
-    return 1.0 - min(max(c + abs(v), 0.0), 1.0);
-}
-
-// The source of destination `gid` along neighbour `nb`, or -1 outside the grid (the CPU's
-// zero padding).
-fn source(nb: u32, gid: vec3<u32>) -> vec3<i32> {
-    let n = i32(params.n);
-    let s = vec3<i32>(gid) - NEIGHBOURS[nb];
-    if any(s < vec3<i32>(0)) || any(s >= vec3<i32>(n)) {
-        return vec3<i32>(-1);
-    }
-    return s;
-}
-
-// Once per propagation: the five face transmittances of every (cell, neighbour).
-@compute @workgroup_size(8, 8, 1)
-fn transmittances(@builtin(global_invocation_id) gid: vec3<u32>) {
-    let n = params.n;
-    if gid.x >= n || gid.y >= n || gid.z >= n {
-        return;
-    }
-    let n3 = n * n * n;
-    let cell = (gid.z * n + gid.y) * n + gid.x;
-    for (var nb = 0u; nb < 6u; nb++) {
-        let s = source(nb, gid);
-        var t = array<f32, 5>(1.0, 1.0, 1.0, 1.0, 1.0);
-        if s.x >= 0 {
-            let su = vec3<u32>(s);
-            let k = transfers[nb];
-            let idx = k.idx;
-            let a = AXES[nb];
-            // The shared face: the destination's lower face for +a, the source's for −a.
-            var fc = gid;
-            if NEIGHBOURS[nb][a] < 0 {
-                fc = su;
-            }
-            let c = SH_C0 * face_blocking(a, fc, 0u);
-            let ba = face_blocking(a, fc, idx.x);
-            let vf = k.k0.x * ba;
-            let vs = k.k0.y * ba;
-            let tb = k.k0.z * face_blocking(a, fc, idx.y);
-            let tc = k.k0.w * face_blocking(a, fc, idx.z);
-            t[0] = transmit(c, vf);
-            t[1] = transmit(c, vs + tb);
-            t[2] = transmit(c, vs - tb);
-            t[3] = transmit(c, vs + tc);
-            t[4] = transmit(c, vs - tc);
-        }
-        for (var f = 0u; f < 5u; f++) {
-            trans[(5u * nb + f) * n3 + cell] = t[f];
-        }
-    }
-}
-
-// What neighbour `nb` sends into the destination, per colour in the order (a₀, A, B, C)
-// (A, B, C: the stored coefficients of the gradient along the neighbour's axis a and the
-// axes (a+1) mod 3, (a+2) mod 3).
+// What neighbour `nb` sends into the destination, per colour in the stored order.
 struct Gather {
     r: vec4<f32>,
     g: vec4<f32>,
     b: vec4<f32>,
 }
 
-// The source's four coefficients of colour `colour` at cell `si`, permuted to (a₀, A, B, C).
-fn load(colour: u32, si: u32, n3: u32, axis: u32) -> vec4<f32> {
-    let p = 4u * colour * n3 + si;
-    let s = vec4<f32>(src[p], src[p + n3], src[p + 2u * n3], src[p + 3u * n3]);
-    // SH order (c₀, −c₁y, c₁z, −c₁x): the gradient along x is stored coefficient 3, y 1, z 2.
+// The five transmittances of one neighbour: front, then the sides +b, −b, +c, −c.
+struct Faces {
+    front: f32,
+    sides: vec4<f32>,
+}
+
+// Stored order (c₀, −c₁y, c₁z, −c₁x) to (a₀, A, B, C) for the neighbour's axis: the gradient
+// along x is stored coefficient 3, y 1, z 2.
+fn permute(s: vec4<f32>, axis: u32) -> vec4<f32> {
     switch axis {
         case 0u: { return s.xwyz; }
         case 1u: { return s; }
@@ -154,7 +91,7 @@ fn load(colour: u32, si: u32, n3: u32, axis: u32) -> vec4<f32> {
     }
 }
 
-// The inverse permutation of `load`: (a₀, A, B, C) back to the stored order.
+// The inverse permutation of `permute`: (a₀, A, B, C) back to the stored order.
 fn store_order(v: vec4<f32>, axis: u32) -> vec4<f32> {
     switch axis {
         case 0u: { return v.xzwy; }
@@ -165,7 +102,7 @@ fn store_order(v: vec4<f32>, axis: u32) -> vec4<f32> {
 
 // The five faces of one colour: source coefficients `s` (a₀, A, B, C), transmittances `t`,
 // re-emitted as (a₀, A, B, C) increments.
-fn faces(k: Transfer, s: vec4<f32>, t0: f32, t1: f32, t2: f32, t3: f32, t4: f32) -> vec4<f32> {
+fn faces(k: Transfer, s: vec4<f32>, t: Faces) -> vec4<f32> {
     let a0 = SH_C0 * s.x;
     let ga = s.y;
     let tb = k.k0.z * s.z;
@@ -183,11 +120,11 @@ fn faces(k: Transfer, s: vec4<f32>, t0: f32, t1: f32, t2: f32, t3: f32, t4: f32)
         ppc = max(ppc, 0.0);
         pmc = max(pmc, 0.0);
     }
-    pf *= t0;
-    ppb *= t1;
-    pmb *= t2;
-    ppc *= t3;
-    pmc *= t4;
+    pf *= t.front;
+    ppb *= t.sides.x;
+    pmb *= t.sides.y;
+    ppc *= t.sides.z;
+    pmc *= t.sides.w;
     return vec4<f32>(
         k.k1.x * pf + k.k1.y * ((ppb + pmb) + (ppc + pmc)),
         k.k1.z * pf,
@@ -196,45 +133,87 @@ fn faces(k: Transfer, s: vec4<f32>, t0: f32, t1: f32, t2: f32, t3: f32, t4: f32)
     );
 }
 
-// Neighbour `nb`'s contribution to destination `gid` (cell index `cell`), in the stored
-// coefficient order; zero when its source lies outside the grid.
-fn gather(nb: u32, gid: vec3<u32>, cell: u32, n3: u32) -> Gather {
-    var o = Gather(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
-    let s = source(nb, gid);
-    if s.x < 0 {
-        return o;
-    }
-    let n = params.n;
-    let su = vec3<u32>(s);
-    let si = (su.z * n + su.y) * n + su.x;
+// Neighbour `nb`'s contribution to destination `p` (padded coordinates of the cell), in the
+// stored coefficient order.
+fn gather(nb: u32, p: vec3<i32>, t: Faces) -> Gather {
+    let s = p - NEIGHBOURS[nb];
+    let slab = i32(params.n) + 2;
     let k = transfers[nb];
     let axis = AXES[nb];
-    var t = array<f32, 5>(1.0, 1.0, 1.0, 1.0, 1.0);
-    if params.occlusion != 0u {
-        let tb = 5u * nb * n3 + cell;
-        t[0] = trans[tb];
-        t[1] = trans[tb + n3];
-        t[2] = trans[tb + 2u * n3];
-        t[3] = trans[tb + 3u * n3];
-        t[4] = trans[tb + 4u * n3];
-    }
-    o.r = store_order(faces(k, load(0u, si, n3, axis), t[0], t[1], t[2], t[3], t[4]), axis);
-    o.g = store_order(faces(k, load(1u, si, n3, axis), t[0], t[1], t[2], t[3], t[4]), axis);
-    o.b = store_order(faces(k, load(2u, si, n3, axis), t[0], t[1], t[2], t[3], t[4]), axis);
-    return o;
+    let r = textureLoad(src, s, 0);
+    let g = textureLoad(src, s + vec3<i32>(0, 0, slab), 0);
+    let b = textureLoad(src, s + vec3<i32>(0, 0, 2 * slab), 0);
+    return Gather(
+        store_order(faces(k, permute(r, axis), t), axis),
+        store_order(faces(k, permute(g, axis), t), axis),
+        store_order(faces(k, permute(b, axis), t), axis),
+    );
 }
 
-// One colour's four coefficients (stored order) into `dst` and added to `acc`, from plane
-// index `j` on.
-fn write(j: u32, n3: u32, v: vec4<f32>) {
-    dst[j] = v.x;
-    dst[j + n3] = v.y;
-    dst[j + 2u * n3] = v.z;
-    dst[j + 3u * n3] = v.w;
-    acc[j] = acc[j] + v.x;
-    acc[j + n3] = acc[j + n3] + v.y;
-    acc[j + 2u * n3] = acc[j + 2u * n3] + v.z;
-    acc[j + 3u * n3] = acc[j + 3u * n3] + v.w;
+// One step at cell `c`: its new light and its new sum, per colour.
+struct Step {
+    r: vec4<f32>,
+    g: vec4<f32>,
+    b: vec4<f32>,
+    ar: vec4<f32>,
+    ag: vec4<f32>,
+    ab: vec4<f32>,
+}
+
+fn step(c: vec3<i32>) -> Step {
+    let n = i32(params.n);
+    var s0 = vec4<f32>(1.0);
+    var s1 = vec4<f32>(1.0);
+    var s2 = vec4<f32>(1.0);
+    var s3 = vec4<f32>(1.0);
+    var s4 = vec4<f32>(1.0);
+    var s5 = vec4<f32>(1.0);
+    var fa = vec4<f32>(1.0);
+    var fb = vec4<f32>(1.0);
+    if params.occlusion != 0u {
+        s0 = textureLoad(trans, c, 0);
+        s1 = textureLoad(trans, c + vec3<i32>(0, 0, n), 0);
+        s2 = textureLoad(trans, c + vec3<i32>(0, 0, 2 * n), 0);
+        s3 = textureLoad(trans, c + vec3<i32>(0, 0, 3 * n), 0);
+        s4 = textureLoad(trans, c + vec3<i32>(0, 0, 4 * n), 0);
+        s5 = textureLoad(trans, c + vec3<i32>(0, 0, 5 * n), 0);
+        fa = textureLoad(trans, c + vec3<i32>(0, 0, 6 * n), 0);
+        fb = textureLoad(trans, c + vec3<i32>(0, 0, 7 * n), 0);
+    }
+    let p = c + vec3<i32>(1);
+    var r = vec4<f32>(0.0);
+    var g = vec4<f32>(0.0);
+    var b = vec4<f32>(0.0);
+    // The fixed neighbour order of the specification, written out so that each neighbour's
+    // constants fold; each coefficient gets one add per neighbour.
+    let o0 = gather(0u, p, Faces(fa.x, s0));
+    r += o0.r;
+    g += o0.g;
+    b += o0.b;
+    let o1 = gather(1u, p, Faces(fa.y, s1));
+    r += o1.r;
+    g += o1.g;
+    b += o1.b;
+    let o2 = gather(2u, p, Faces(fa.z, s2));
+    r += o2.r;
+    g += o2.g;
+    b += o2.b;
+    let o3 = gather(3u, p, Faces(fa.w, s3));
+    r += o3.r;
+    g += o3.g;
+    b += o3.b;
+    let o4 = gather(4u, p, Faces(fb.x, s4));
+    r += o4.r;
+    g += o4.g;
+    b += o4.b;
+    let o5 = gather(5u, p, Faces(fb.y, s5));
+    r += o5.r;
+    g += o5.g;
+    b += o5.b;
+    let ar = textureLoad(acc_in, c, 0);
+    let ag = textureLoad(acc_in, c + vec3<i32>(0, 0, n), 0);
+    let ab = textureLoad(acc_in, c + vec3<i32>(0, 0, 2 * n), 0);
+    return Step(r, g, b, ar + r, ag + g, ab + b);
 }
 
 @compute @workgroup_size(8, 8, 1)
@@ -243,38 +222,29 @@ fn propagate(@builtin(global_invocation_id) gid: vec3<u32>) {
     if gid.x >= n || gid.y >= n || gid.z >= n {
         return;
     }
-    let n3 = n * n * n;
+    let c = vec3<i32>(gid);
+    let s = step(c);
+    let p = c + vec3<i32>(1);
+    let slab = i32(n) + 2;
+    textureStore(dst, p, s.r);
+    textureStore(dst, p + vec3<i32>(0, 0, slab), s.g);
+    textureStore(dst, p + vec3<i32>(0, 0, 2 * slab), s.b);
+    let m = i32(n);
+    textureStore(acc_out, c, s.ar);
+    textureStore(acc_out, c + vec3<i32>(0, 0, m), s.ag);
+    textureStore(acc_out, c + vec3<i32>(0, 0, 2 * m), s.ab);
+}
+
+// The last step: only the sum is kept, into the packed accumulator buffer.
+@compute @workgroup_size(8, 8, 1)
+fn propagate_last(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let n = params.n;
+    if gid.x >= n || gid.y >= n || gid.z >= n {
+        return;
+    }
+    let s = step(vec3<i32>(gid));
     let cell = (gid.z * n + gid.y) * n + gid.x;
-    var r = vec4<f32>(0.0);
-    var g = vec4<f32>(0.0);
-    var b = vec4<f32>(0.0);
-    // The fixed neighbour order of the specification, written out so that each neighbour's
-    // constants fold; each coefficient gets one add per neighbour.
-    let o0 = gather(0u, gid, cell, n3);
-    r += o0.r;
-    g += o0.g;
-    b += o0.b;
-    let o1 = gather(1u, gid, cell, n3);
-    r += o1.r;
-    g += o1.g;
-    b += o1.b;
-    let o2 = gather(2u, gid, cell, n3);
-    r += o2.r;
-    g += o2.g;
-    b += o2.b;
-    let o3 = gather(3u, gid, cell, n3);
-    r += o3.r;
-    g += o3.g;
-    b += o3.b;
-    let o4 = gather(4u, gid, cell, n3);
-    r += o4.r;
-    g += o4.g;
-    b += o4.b;
-    let o5 = gather(5u, gid, cell, n3);
-    r += o5.r;
-    g += o5.g;
-    b += o5.b;
-    write(4u * 0u * n3 + cell, n3, r);
-    write(4u * 1u * n3 + cell, n3, g);
-    write(4u * 2u * n3 + cell, n3, b);
+    acc[3u * cell] = s.ar;
+    acc[3u * cell + 1u] = s.ag;
+    acc[3u * cell + 2u] = s.ab;
 }
