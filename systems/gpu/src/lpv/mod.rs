@@ -53,7 +53,7 @@ use eyelight_lpv::{GeometryVolume, PropagationOptions, ShVolume};
 /// The propagation shader.
 pub const PROPAGATE_SHADER: &str = include_str!("propagate.wgsl");
 
-/// The once-per-propagation seed and face transmittances.
+/// The once-per-propagation copies of the injected and geometry volumes into textures.
 pub const PREPARE_SHADER: &str = include_str!("prepare.wgsl");
 
 /// Largest cells per axis a cascade may have (`12·N³` f32 = 96 MiB at 128).
@@ -70,8 +70,7 @@ const GROUP: u32 = 8;
 struct Params {
     n: u32,
     clamp: u32,
-    occlusion: u32,
-    _pad: u32,
+    _pad: [u32; 2],
 }
 
 /// One neighbour's transfer constants, as the shader's `Transfer` struct.
@@ -120,19 +119,20 @@ fn transfers() -> [Transfer; 6] {
 struct Cascade {
     n: u32,
     injected: wgpu::Buffer,
-    /// The steps' light volumes (padded, `propagate.wgsl`) and sums, ping-pong.
+    /// The steps' light volumes, ping-pong, and the sums of every second step (padded,
+    /// `propagate.wgsl`).
     light: [wgpu::Texture; 2],
     sums: [wgpu::Texture; 2],
     /// The accumulated volume, packed: colour `c` of cell `i` at `vec4` `3·i + c`.
     acc: wgpu::Buffer,
     gv: wgpu::Buffer,
-    params_first: wgpu::Buffer,
-    params_rest: wgpu::Buffer,
-    /// The seed and transmittance dispatches.
+    params: wgpu::Buffer,
+    /// The seed and geometry-texture dispatches.
     prepare: wgpu::BindGroup,
-    /// Steps: `steps[first][from]`: `first` = 1 on the first (unoccluded) step, reading
-    /// `light[from]` and `sums[from]`, writing the other pair.
-    steps: [[wgpu::BindGroup; 2]; 2],
+    /// Steps: `steps[from][sum]` reads `light[from]`, writes `light[1 − from]`; `sum` 0
+    /// reads the zero texture and writes `sums[0]`, 1 reads `sums[0]` and writes `sums[1]`,
+    /// 2 reads `sums[1]` and writes `sums[0]`.
+    steps: [[wgpu::BindGroup; 3]; 2],
     /// Whether the uploaded geometry volume blocks anything.
     has_geometry: bool,
 }
@@ -141,14 +141,12 @@ struct Cascade {
 /// next (like `eyelight_lpv::Propagator`).
 pub struct LpvPropagationPass {
     cascades: Vec<Cascade>,
-    /// A step that keeps its light and sum in textures, and the last step, which writes the
-    /// packed accumulator.
-    step_pipeline: wgpu::ComputePipeline,
-    last_pipeline: wgpu::ComputePipeline,
-    /// The injected volume into the first step's textures and the accumulator.
+    /// The step's variants, `steps[occlude][kind]` (`propagate.wgsl`'s `OCCLUDE` and `KIND`).
+    steps: [[wgpu::ComputePipeline; 4]; 2],
+    /// The injected volume into the first step's texture and the accumulator.
     seed_pipeline: wgpu::ComputePipeline,
-    /// The once-per-propagation face transmittances.
-    transmit_pipeline: wgpu::ComputePipeline,
+    /// The geometry volume into its texture.
+    geometry_pipeline: wgpu::ComputePipeline,
 }
 
 /// A 3D `rgba32float` texture of `w × h × d` texels that the passes read and write.
@@ -171,6 +169,28 @@ fn volume_texture(d: &wgpu::Device, label: &str, w: u32, h: u32, depth: u32) -> 
     })
 }
 
+/// Which variant step `i` (1-based) of `iterations` runs and which bind group it takes:
+/// `(kind, from, sum)` as `propagate.wgsl`'s `KIND` and [`Cascade::steps`]. Odd steps keep
+/// the sum (`S_i = (S_{i−2} + L_{i−1}) + L_i`, alternating between the two sum textures, the
+/// first reading the zero texture), even steps only the light; the last step writes the sum
+/// into the accumulator.
+fn step_variant(i: u32, iterations: u32) -> (usize, usize, usize) {
+    let from = ((i - 1) % 2) as usize;
+    let last = i == iterations;
+    // The sum texture odd step i writes: 0 for steps 1, 5, 9, …, 1 for 3, 7, 11, ….
+    let writes = |j: u32| ((j - 1) / 2 % 2) as usize;
+    // The group that reads sum texture `t` (none before step 1).
+    let reading = |t: usize| 1 + t;
+    if i % 2 == 1 {
+        let sum = if i == 1 { 0 } else { reading(1 - writes(i)) };
+        (if last { 2 } else { 1 }, from, sum)
+    } else if last {
+        (3, from, reading(writes(i - 1)))
+    } else {
+        (0, from, 1)
+    }
+}
+
 impl LpvPropagationPass {
     /// Buffers and pipeline for cascades of `resolutions` cells per axis, finest first.
     /// Errors on an empty list, a resolution outside `1..=`[`MAX_RESOLUTION`], or one whose
@@ -186,11 +206,11 @@ impl LpvPropagationPass {
         let tex = limits.max_texture_dimension_3d;
         for &n in resolutions {
             let bytes = 12 * (n as u64).pow(3) * 4;
-            if n == 0 || n > MAX_RESOLUTION || bytes > limit || 8 * n > tex {
+            if n == 0 || n > MAX_RESOLUTION || bytes > limit || 3 * (n + 2) > tex {
                 return Err(GpuError::Unsupported(format!(
                     "an LPV cascade of {n}³ cells: resolution must be in 1..={MAX_RESOLUTION}, \
                      12·N³ f32 within this device's {limit}-byte storage binding limit and \
-                     8·N texels within its 3D texture limit of {tex}"
+                     3·(N + 2) texels within its 3D texture limit of {tex}"
                 )));
             }
         }
@@ -235,13 +255,11 @@ impl LpvPropagationPass {
                 "lpv prepare",
                 &[
                     uniform_entry(0, S::COMPUTE),
-                    uniform_entry(1, S::COMPUTE),
+                    storage_entry(1, S::COMPUTE, true),
                     storage_entry(2, S::COMPUTE, true),
-                    storage_entry(3, S::COMPUTE, true),
-                    written(4),
+                    written(3),
+                    storage_entry(4, S::COMPUTE, false),
                     written(5),
-                    storage_entry(6, S::COMPUTE, false),
-                    written(7),
                 ],
             );
             use wgpu::BufferUsages as U;
@@ -264,26 +282,26 @@ impl LpvPropagationPass {
                     let acc = buf("lpv accumulator", bytes, rw);
                     let gv = buf("lpv geometry volume", gv_bytes, rw);
                     let p = n + 2;
-                    let light = [0, 1].map(|_| volume_texture(d, "lpv light", p, p, 3 * p));
-                    let sums = [0, 1].map(|_| volume_texture(d, "lpv sum", n, n, 3 * n));
-                    let trans = volume_texture(d, "lpv face transmittances", n, n, 8 * n);
+                    let padded = |label| volume_texture(d, label, p, p, 3 * p);
+                    let light = [0, 1].map(|_| padded("lpv light"));
+                    let sums = [0, 1].map(|_| padded("lpv sum"));
+                    let zero = padded("lpv zero");
+                    let gv_texture = volume_texture(d, "lpv geometry", n + 1, n + 1, n + 1);
                     let view = |t: &wgpu::Texture| t.create_view(&Default::default());
                     let light_views = light.each_ref().map(view);
                     let sum_views = sums.each_ref().map(view);
-                    let trans_view = view(&trans);
-                    let params = || buf("lpv params", 16, U::UNIFORM | U::COPY_DST);
-                    let (params_first, params_rest) = (params(), params());
-                    let group = |label, layout, resources: [wgpu::BindingResource; 8]| {
-                        let entries = resources.map({
-                            let mut binding = 0;
-                            move |resource| {
-                                binding += 1;
-                                wgpu::BindGroupEntry {
-                                    binding: binding - 1,
-                                    resource,
-                                }
-                            }
-                        });
+                    let zero_view = view(&zero);
+                    let gv_view = view(&gv_texture);
+                    let params = buf("lpv params", 16, U::UNIFORM | U::COPY_DST);
+                    let group = |label, layout, resources: Vec<wgpu::BindingResource>| {
+                        let entries: Vec<wgpu::BindGroupEntry> = resources
+                            .into_iter()
+                            .enumerate()
+                            .map(|(i, resource)| wgpu::BindGroupEntry {
+                                binding: i as u32,
+                                resource,
+                            })
+                            .collect();
                         d.create_bind_group(&wgpu::BindGroupDescriptor {
                             label: Some(label),
                             layout,
@@ -294,37 +312,39 @@ impl LpvPropagationPass {
                     let prepare = group(
                         "lpv prepare",
                         &prepare_layout,
-                        [
-                            params_rest.as_entire_binding(),
-                            transfer.as_entire_binding(),
+                        vec![
+                            params.as_entire_binding(),
                             injected.as_entire_binding(),
                             gv.as_entire_binding(),
                             T(&light_views[0]),
-                            T(&sum_views[0]),
                             acc.as_entire_binding(),
-                            T(&trans_view),
+                            T(&gv_view),
                         ],
                     );
-                    let step = |params: &wgpu::Buffer, from: usize| {
-                        group(
-                            "lpv propagate",
-                            &step_layout,
-                            [
-                                params.as_entire_binding(),
-                                transfer.as_entire_binding(),
-                                T(&light_views[from]),
-                                T(&sum_views[from]),
-                                T(&trans_view),
-                                T(&light_views[1 - from]),
-                                T(&sum_views[1 - from]),
-                                acc.as_entire_binding(),
-                            ],
-                        )
-                    };
-                    let steps = [
-                        [step(&params_rest, 0), step(&params_rest, 1)],
-                        [step(&params_first, 0), step(&params_first, 1)],
+                    // (read, written) sum textures of `Cascade::steps`' second index.
+                    let sum_pairs = [
+                        (&zero_view, &sum_views[0]),
+                        (&sum_views[0], &sum_views[1]),
+                        (&sum_views[1], &sum_views[0]),
                     ];
+                    let steps = [0, 1].map(|from| {
+                        sum_pairs.map(|(sum_in, sum_out)| {
+                            group(
+                                "lpv propagate",
+                                &step_layout,
+                                vec![
+                                    params.as_entire_binding(),
+                                    transfer.as_entire_binding(),
+                                    T(&light_views[from]),
+                                    T(sum_in),
+                                    T(&gv_view),
+                                    T(&light_views[1 - from]),
+                                    T(sum_out),
+                                    acc.as_entire_binding(),
+                                ],
+                            )
+                        })
+                    });
                     Cascade {
                         n,
                         injected,
@@ -332,8 +352,7 @@ impl LpvPropagationPass {
                         sums,
                         acc,
                         gv,
-                        params_first,
-                        params_rest,
+                        params,
                         prepare,
                         steps,
                         has_geometry: false,
@@ -341,24 +360,31 @@ impl LpvPropagationPass {
                 })
                 .collect::<Vec<_>>();
             // A fresh geometry buffer is zero (wgpu clears new buffers and textures, so the
-            // light textures' padding is zero and stays so: no pass writes it).
+            // light and sum textures' padding and the zero texture are zero and stay so: no
+            // pass writes them).
+            let step = |occlude: bool, kind: u32| {
+                d.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                    label: Some("lpv propagate"),
+                    layout: Some(&sl),
+                    module: &step_module,
+                    entry_point: Some("propagate"),
+                    compilation_options: wgpu::PipelineCompilationOptions {
+                        constants: &[("OCCLUDE", occlude as u32 as f64), ("KIND", kind as f64)],
+                        ..Default::default()
+                    },
+                    cache: None,
+                })
+            };
             LpvPropagationPass {
                 cascades,
-                step_pipeline: compute_pipeline(d, "lpv propagate", &sl, &step_module, "propagate"),
-                last_pipeline: compute_pipeline(
-                    d,
-                    "lpv propagate last",
-                    &sl,
-                    &step_module,
-                    "propagate_last",
-                ),
+                steps: [false, true].map(|o| [0, 1, 2, 3].map(|k| step(o, k))),
                 seed_pipeline: compute_pipeline(d, "lpv seed", &pl, &prepare_module, "seed"),
-                transmit_pipeline: compute_pipeline(
+                geometry_pipeline: compute_pipeline(
                     d,
-                    "lpv transmittances",
+                    "lpv geometry texture",
                     &pl,
                     &prepare_module,
-                    "transmittances",
+                    "geometry_texture",
                 ),
             }
         })
@@ -445,65 +471,52 @@ impl LpvPropagationPass {
             .validate()
             .map_err(|e| GpuError::Unsupported(e.to_string()))?;
         for c in &self.cascades {
-            let params = |occlusion: bool| Params {
+            let params = Params {
                 n: c.n,
                 clamp: options.clamp as u32,
-                occlusion: occlusion as u32,
-                _pad: 0,
+                _pad: [0; 2],
             };
             ctx.queue
-                .write_buffer(&c.params_first, 0, bytemuck::bytes_of(&params(false)));
-            let occ = options.occlusion && c.has_geometry;
-            ctx.queue
-                .write_buffer(&c.params_rest, 0, bytemuck::bytes_of(&params(occ)));
+                .write_buffer(&c.params, 0, bytemuck::bytes_of(&params));
         }
         let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some("lpv propagate"),
             timestamp_writes: None,
         });
-        let groups = |c: &Cascade| {
-            let g = c.n.div_ceil(GROUP);
-            (g, g, c.n)
+        let dispatch = |pass: &mut wgpu::ComputePass, n: u32| {
+            let g = n.div_ceil(GROUP);
+            pass.dispatch_workgroups(g, g, n);
         };
-        // Every cascade's injected volume into its first step's textures and its
-        // accumulator (the result of a cascade that does not propagate).
+        // Every cascade's injected volume into its first step's texture and its accumulator
+        // (the result of a cascade that does not propagate).
         pass.set_pipeline(&self.seed_pipeline);
         for c in &self.cascades {
             pass.set_bind_group(0, &c.prepare, &[]);
-            let (x, y, z) = groups(c);
-            pass.dispatch_workgroups(x, y, z);
+            dispatch(&mut pass, c.n);
         }
-        if options.iterations == 0 {
-            return Ok(());
-        }
-        // The face transmittances, once per propagation, for the cascades whose later steps
-        // are occluded (they read them from the second step on).
-        if options.occlusion && options.iterations > 1 {
-            pass.set_pipeline(&self.transmit_pipeline);
-            for (k, c) in self.cascades.iter().enumerate() {
-                if on(k) && c.has_geometry {
-                    pass.set_bind_group(0, &c.prepare, &[]);
-                    let (x, y, z) = groups(c);
-                    pass.dispatch_workgroups(x, y, z);
-                }
+        let occluded = |k: usize| {
+            on(k) && options.occlusion && self.cascades[k].has_geometry && options.iterations > 1
+        };
+        // The geometry volumes into their textures, for the cascades whose later steps are
+        // occluded.
+        pass.set_pipeline(&self.geometry_pipeline);
+        for (k, c) in self.cascades.iter().enumerate() {
+            if occluded(k) {
+                pass.set_bind_group(0, &c.prepare, &[]);
+                dispatch(&mut pass, c.n + 1);
             }
         }
         // Each dispatch is its own synchronisation scope: step i + 1 sees step i's writes.
-        for it in 0..options.iterations {
-            let last = it + 1 == options.iterations;
-            pass.set_pipeline(if last {
-                &self.last_pipeline
-            } else {
-                &self.step_pipeline
-            });
+        for i in 1..=options.iterations {
+            let (kind, from, sum) = step_variant(i, options.iterations);
             for (k, c) in self.cascades.iter().enumerate() {
                 if !on(k) {
                     continue;
                 }
-                let first = (it == 0) as usize;
-                pass.set_bind_group(0, &c.steps[first][it as usize % 2], &[]);
-                let (x, y, z) = groups(c);
-                pass.dispatch_workgroups(x, y, z);
+                let occlude = i > 1 && occluded(k);
+                pass.set_pipeline(&self.steps[occlude as usize][kind]);
+                pass.set_bind_group(0, &c.steps[from][sum], &[]);
+                dispatch(&mut pass, c.n);
             }
         }
         Ok(())
@@ -647,12 +660,9 @@ impl LpvPropagationPass {
                         },
                     )
                 };
-                for t in &c.light {
+                for t in c.light.iter().chain(&c.sums) {
                     let z = 1 + colour * (n + 2);
                     write(t, wgpu::Origin3d { x: 1, y: 1, z });
-                }
-                for t in &c.sums {
-                    write(t, wgpu::Origin3d { x: 0, y: 0, z: colour * n });
                 }
             }
         }

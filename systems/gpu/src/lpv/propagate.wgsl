@@ -2,32 +2,44 @@
 // Light Propagation Volumes for Real-Time Indirect Illumination", I3D 2010, §5.2-5.3): every
 // invocation owns one destination cell, reads its six axial neighbours in the fixed order
 // +x, −x, +y, −y, +z, −z, sends each neighbour's light through the destination's five faces
-// (front and four sides, exact solid angles), writes the cell's 12 coefficients to `dst` and
-// the accumulated sum `acc_in + step` to `acc_out` (the last step: to the packed accumulator
-// buffer `acc`). No atomics, no shared memory: the same bits on every rerun.
+// (front and four sides, exact solid angles) and writes the cell's 12 coefficients to `dst`.
+// No atomics, no shared memory: the same bits on every rerun.
 //
 // Layout for lavapipe (the crate documentation of `lpv` gives the measurements): the light
 // volumes are 3D `rgba32float` textures, one texel per (cell, colour) holding the colour's four
-// SH coefficients (c₀, −c₁y, c₁z, −c₁x), colour c in z-slab c. A texel fetch is one gathered
-// 16-byte load per lane, where a storage-buffer load is a per-lane loop with a bounds branch.
-// `src` and `dst` are padded by one zero cell on every side ((N+2)³ per slab), so the six
-// sources need no bounds test: outside the grid a source is 0 and sends exactly +0 (the CPU's
-// zero padding). The 30 face transmittances per cell come from `prepare.wgsl` (computed once
-// per propagation) as 8 texels: texel nb (0..5) holds neighbour nb's four side faces, texels
-// 6 and 7 the six front faces.
+// SH coefficients (c₀, −c₁y, c₁z, −c₁x), colour c in z-slab c, padded by one zero cell on
+// every side ((N+2)³ texels per slab). A texel fetch is one gathered 16-byte load per lane,
+// where a storage-buffer load is a per-lane loop with a bounds branch, and a texel store costs
+// four such loops; so the six sources need no bounds test (outside the grid a source is 0 and
+// sends exactly +0, the CPU's zero padding), the sum is written every second step only, and
+// the 30 face transmittances are evaluated from the 8 geometry-volume texels at the cell's
+// corners in every occluded step (the same f32 expressions as the CPU's once-per-propagation
+// table, so the same values; 8 fetches where a stored table would be 8 fetches too, without
+// its 32 store loops per cell).
+//
+// The sum `Σ Lᵢ` (the accumulator) is kept every second step: step i odd writes
+// `(S_{i−2} + L_{i−1}) + L_i` (its own cell of the source is `L_{i−1}`; `S_{−1}` is zero), the
+// last step writes the sum into the packed accumulator buffer `acc`: the CPU's sequential
+// order `((L₀ + L₁) + L₂) + …`.
 //
 // The per-neighbour constants (`transfers`) come from the Rust side, computed with the same
 // f32 expressions as the CPU specification, so only the order of evaluation on the device (and
 // any fused multiply-add it forms) can differ from it.
+
+// 1: attenuate by the face transmittances (never the first step).
+override OCCLUDE: bool = false;
+// 0: write the light only. 1: also the sum (acc_in + own source) + light to `acc_out`.
+// 2: the last step, (acc_in + own source) + light into `acc`. 3: the last step, acc_in + light
+// into `acc`.
+override KIND: u32 = 0u;
 
 struct Params {
     // Cells per axis, N.
     n: u32,
     // 1: clamp each face's source intensity at 0 (the paper's max(0, ·)).
     clamp: u32,
-    // 1: attenuate by the face transmittances (never on the first step).
-    occlusion: u32,
-    _pad: u32,
+    _pad0: u32,
+    _pad1: u32,
 }
 
 // Per neighbour: `idx` = stored coefficient indices (A, B, C) holding the gradient along the
@@ -43,12 +55,13 @@ struct Transfer {
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<uniform> transfers: array<Transfer, 6>;
-// The previous step's light, padded: cell (x, y, z) of colour c at (x+1, y+1, c·(N+2) + z+1).
+// The previous step's light: cell (x, y, z) of colour c at (x+1, y+1, c·(N+2) + z+1).
 @group(0) @binding(2) var src: texture_3d<f32>;
-// The sum so far: cell (x, y, z) of colour c at (x, y, c·N + z).
+// The sum so far, in the same layout (an all-zero texture before the first sum).
 @group(0) @binding(3) var acc_in: texture_3d<f32>;
-// Face transmittances of cell (x, y, z): texel j at (x, y, j·N + z).
-@group(0) @binding(4) var trans: texture_3d<f32>;
+// The geometry volume: GV cell (x, y, z), at light-cell corner (x, y, z), one texel of its
+// four SH coefficients.
+@group(0) @binding(4) var gv: texture_3d<f32>;
 @group(0) @binding(5) var dst: texture_storage_3d<rgba32float, write>;
 @group(0) @binding(6) var acc_out: texture_storage_3d<rgba32float, write>;
 // The last step's sum, packed: colour c of cell index (z·N + y)·N + x at 3·cell + c.
@@ -150,70 +163,35 @@ fn gather(nb: u32, p: vec3<i32>, t: Faces) -> Gather {
     );
 }
 
-// One step at cell `c`: its new light and its new sum, per colour.
-struct Step {
-    r: vec4<f32>,
-    g: vec4<f32>,
-    b: vec4<f32>,
-    ar: vec4<f32>,
-    ag: vec4<f32>,
-    ab: vec4<f32>,
+// The blocking SH coefficients interpolated at the centre of a face: the mean of the GV cells
+// at its four corners, `o` the corner at the face's origin, `b` and `c` the corners one cell
+// along the axes (a+1) mod 3 and (a+2) mod 3, `bc` along both, summed in that order.
+fn face(o: vec4<f32>, b: vec4<f32>, c: vec4<f32>, bc: vec4<f32>) -> vec4<f32> {
+    return 0.25 * (((o + b) + c) + bc);
 }
 
-fn step(c: vec3<i32>) -> Step {
-    let n = i32(params.n);
-    var s0 = vec4<f32>(1.0);
-    var s1 = vec4<f32>(1.0);
-    var s2 = vec4<f32>(1.0);
-    var s3 = vec4<f32>(1.0);
-    var s4 = vec4<f32>(1.0);
-    var s5 = vec4<f32>(1.0);
-    var fa = vec4<f32>(1.0);
-    var fb = vec4<f32>(1.0);
-    if params.occlusion != 0u {
-        s0 = textureLoad(trans, c, 0);
-        s1 = textureLoad(trans, c + vec3<i32>(0, 0, n), 0);
-        s2 = textureLoad(trans, c + vec3<i32>(0, 0, 2 * n), 0);
-        s3 = textureLoad(trans, c + vec3<i32>(0, 0, 3 * n), 0);
-        s4 = textureLoad(trans, c + vec3<i32>(0, 0, 4 * n), 0);
-        s5 = textureLoad(trans, c + vec3<i32>(0, 0, 5 * n), 0);
-        fa = textureLoad(trans, c + vec3<i32>(0, 0, 6 * n), 0);
-        fb = textureLoad(trans, c + vec3<i32>(0, 0, 7 * n), 0);
-    }
-    let p = c + vec3<i32>(1);
-    var r = vec4<f32>(0.0);
-    var g = vec4<f32>(0.0);
-    var b = vec4<f32>(0.0);
-    // The fixed neighbour order of the specification, written out so that each neighbour's
-    // constants fold; each coefficient gets one add per neighbour.
-    let o0 = gather(0u, p, Faces(fa.x, s0));
-    r += o0.r;
-    g += o0.g;
-    b += o0.b;
-    let o1 = gather(1u, p, Faces(fa.y, s1));
-    r += o1.r;
-    g += o1.g;
-    b += o1.b;
-    let o2 = gather(2u, p, Faces(fa.z, s2));
-    r += o2.r;
-    g += o2.g;
-    b += o2.b;
-    let o3 = gather(3u, p, Faces(fa.w, s3));
-    r += o3.r;
-    g += o3.g;
-    b += o3.b;
-    let o4 = gather(4u, p, Faces(fb.x, s4));
-    r += o4.r;
-    g += o4.g;
-    b += o4.b;
-    let o5 = gather(5u, p, Faces(fb.y, s5));
-    r += o5.r;
-    g += o5.g;
-    b += o5.b;
-    let ar = textureLoad(acc_in, c, 0);
-    let ag = textureLoad(acc_in, c + vec3<i32>(0, 0, n), 0);
-    let ab = textureLoad(acc_in, c + vec3<i32>(0, 0, 2 * n), 0);
-    return Step(r, g, b, ar + r, ag + g, ab + b);
+// Face transmittance 1 − clamp(c₀·b₀ + |c₁·g·ω_f|, 0, 1): the two-sided blocking potential.
+fn transmit(c: f32, v: f32) -> f32 {
+    return 1.0 - min(max(c + abs(v), 0.0), 1.0);
+}
+
+// Neighbour `nb`'s five transmittances from the blocking `f` at its shared face.
+fn transmittances(nb: u32, f: vec4<f32>) -> Faces {
+    let k = transfers[nb];
+    let g = permute(f, AXES[nb]);
+    let c = SH_C0 * g.x;
+    let vf = k.k0.x * g.y;
+    let vs = k.k0.y * g.y;
+    let tb = k.k0.z * g.z;
+    let tc = k.k0.w * g.w;
+    return Faces(
+        transmit(c, vf),
+        vec4<f32>(transmit(c, vs + tb), transmit(c, vs - tb), transmit(c, vs + tc), transmit(c, vs - tc)),
+    );
+}
+
+fn open_faces() -> Faces {
+    return Faces(1.0, vec4<f32>(1.0));
 }
 
 @compute @workgroup_size(8, 8, 1)
@@ -223,28 +201,89 @@ fn propagate(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     let c = vec3<i32>(gid);
-    let s = step(c);
+    var t0 = open_faces();
+    var t1 = open_faces();
+    var t2 = open_faces();
+    var t3 = open_faces();
+    var t4 = open_faces();
+    var t5 = open_faces();
+    if OCCLUDE {
+        // The GV cells at the cell's corners c + (i, j, k), named gijk.
+        let g000 = textureLoad(gv, c, 0);
+        let g100 = textureLoad(gv, c + vec3<i32>(1, 0, 0), 0);
+        let g010 = textureLoad(gv, c + vec3<i32>(0, 1, 0), 0);
+        let g110 = textureLoad(gv, c + vec3<i32>(1, 1, 0), 0);
+        let g001 = textureLoad(gv, c + vec3<i32>(0, 0, 1), 0);
+        let g101 = textureLoad(gv, c + vec3<i32>(1, 0, 1), 0);
+        let g011 = textureLoad(gv, c + vec3<i32>(0, 1, 1), 0);
+        let g111 = textureLoad(gv, c + vec3<i32>(1, 1, 1), 0);
+        // Light moving along +a crosses the cell's lower face along a, along −a its upper face
+        // (the source's lower one); the corners in the order (a+1, a+2).
+        t0 = transmittances(0u, face(g000, g010, g001, g011));
+        t1 = transmittances(1u, face(g100, g110, g101, g111));
+        t2 = transmittances(2u, face(g000, g001, g100, g101));
+        t3 = transmittances(3u, face(g010, g011, g110, g111));
+        t4 = transmittances(4u, face(g000, g100, g010, g110));
+        t5 = transmittances(5u, face(g001, g101, g011, g111));
+    }
     let p = c + vec3<i32>(1);
-    let slab = i32(n) + 2;
-    textureStore(dst, p, s.r);
-    textureStore(dst, p + vec3<i32>(0, 0, slab), s.g);
-    textureStore(dst, p + vec3<i32>(0, 0, 2 * slab), s.b);
-    let m = i32(n);
-    textureStore(acc_out, c, s.ar);
-    textureStore(acc_out, c + vec3<i32>(0, 0, m), s.ag);
-    textureStore(acc_out, c + vec3<i32>(0, 0, 2 * m), s.ab);
-}
-
-// The last step: only the sum is kept, into the packed accumulator buffer.
-@compute @workgroup_size(8, 8, 1)
-fn propagate_last(@builtin(global_invocation_id) gid: vec3<u32>) {
-    let n = params.n;
-    if gid.x >= n || gid.y >= n || gid.z >= n {
+    var r = vec4<f32>(0.0);
+    var g = vec4<f32>(0.0);
+    var b = vec4<f32>(0.0);
+    // The fixed neighbour order of the specification, written out so that each neighbour's
+    // constants fold; each coefficient gets one add per neighbour.
+    let o0 = gather(0u, p, t0);
+    r += o0.r;
+    g += o0.g;
+    b += o0.b;
+    let o1 = gather(1u, p, t1);
+    r += o1.r;
+    g += o1.g;
+    b += o1.b;
+    let o2 = gather(2u, p, t2);
+    r += o2.r;
+    g += o2.g;
+    b += o2.b;
+    let o3 = gather(3u, p, t3);
+    r += o3.r;
+    g += o3.g;
+    b += o3.b;
+    let o4 = gather(4u, p, t4);
+    r += o4.r;
+    g += o4.g;
+    b += o4.b;
+    let o5 = gather(5u, p, t5);
+    r += o5.r;
+    g += o5.g;
+    b += o5.b;
+    let slab = vec3<i32>(0, 0, i32(n) + 2);
+    if KIND < 2u {
+        textureStore(dst, p, r);
+        textureStore(dst, p + slab, g);
+        textureStore(dst, p + 2 * slab, b);
+    }
+    if KIND == 0u {
         return;
     }
-    let s = step(vec3<i32>(gid));
-    let cell = (gid.z * n + gid.y) * n + gid.x;
-    acc[3u * cell] = s.ar;
-    acc[3u * cell + 1u] = s.ag;
-    acc[3u * cell + 2u] = s.ab;
+    var sr = textureLoad(acc_in, p, 0);
+    var sg = textureLoad(acc_in, p + slab, 0);
+    var sb = textureLoad(acc_in, p + 2 * slab, 0);
+    if KIND != 3u {
+        sr += textureLoad(src, p, 0);
+        sg += textureLoad(src, p + slab, 0);
+        sb += textureLoad(src, p + 2 * slab, 0);
+    }
+    sr += r;
+    sg += g;
+    sb += b;
+    if KIND == 1u {
+        textureStore(acc_out, p, sr);
+        textureStore(acc_out, p + slab, sg);
+        textureStore(acc_out, p + 2 * slab, sb);
+    } else {
+        let cell = (gid.z * n + gid.y) * n + gid.x;
+        acc[3u * cell] = sr;
+        acc[3u * cell + 1u] = sg;
+        acc[3u * cell + 2u] = sb;
+    }
 }
