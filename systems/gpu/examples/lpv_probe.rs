@@ -10,12 +10,16 @@ fn main() {
     let (volumes, geometry) = scatter(&cascades, Vec3::ZERO, 30.0, 60_000).unwrap();
     let ctx = GpuContext::new().unwrap();
     let res: Vec<u32> = volumes.iter().map(|v| v.resolution()).collect();
+    let t = std::time::Instant::now();
     let mut pass = LpvPropagationPass::new(&ctx, &res).unwrap();
+    ctx.wait().unwrap();
+    println!("new: {:.1} ms", t.elapsed().as_secs_f64() * 1e3);
     pass.upload(&ctx, &volumes, Some(&geometry)).unwrap();
     let timer = PassTimer::new(&ctx).unwrap();
     let mut cpu = Propagator::new();
     let reps = 5;
-    for iters in [0u32, 1, 2, 8] {
+    let list: Vec<u32> = std::env::args().skip(1).map(|a| a.parse().unwrap()).collect();
+    for iters in list {
         let options = PropagationOptions { iterations: iters, ..Default::default() };
         let mut v: Vec<f64> = (0..reps)
             .map(|_| {

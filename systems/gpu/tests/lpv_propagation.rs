@@ -153,6 +153,32 @@ fn random_vpls() -> (Vec<ShVolume>, Vec<GeometryVolume>) {
     (volumes, geometry)
 }
 
+/// Random light and blocking in one `n`³ volume of any size (the CPU injection wants an even
+/// cascade, the propagation does not): a cosine lobe of random direction and flux in one light
+/// cell of ten per colour, a clamped-cosine blocking lobe of random direction and strength
+/// (up to a whole cell's worth) in one GV cell of five.
+fn random_volume(n: u32) -> (Vec<ShVolume>, Vec<GeometryVolume>) {
+    let mut next = rng(0x9e37_79b9_7f4a_7c15);
+    let mut dir = || Vec3::new(next() - 0.5, next() - 0.5, next() - 0.5).normalize_or(Vec3::Y);
+    let mut v = ShVolume::new(n);
+    let mut g = GeometryVolume::new(n);
+    let mut pick = rng(0x2545_f491_4f6c_dd1d);
+    for cell in 0..(n as usize).pow(3) {
+        for colour in 0..3 {
+            if pick() < 0.1 {
+                v.add_to_cell(colour, cell, sh::scale(sh::cosine_lobe(dir()), 100.0 * pick()));
+            }
+        }
+    }
+    for cell in 0..g.plane_len() {
+        if pick() < 0.2 {
+            g.add_to_cell(cell, sh::scale(sh::cosine_lobe(dir()), pick()));
+        }
+    }
+    assert!(!g.is_empty());
+    (vec![v], vec![g])
+}
+
 /// A source at x = 4.5 and an opaque wall in the GV plane x = 8 of a 16³ cascade.
 fn wall() -> (Vec<ShVolume>, Vec<GeometryVolume>) {
     let c = unit_cascade(16);
@@ -227,6 +253,38 @@ fn random_vpls_match_the_cpu_with_and_without_occlusion() {
         &options(8, false, true),
     );
     check("vpls clamp", &ctx, &v, Some(&g), &options(8, true, false));
+}
+
+/// The pass keeps the running sum every second step and writes it in the last one, so every
+/// iteration count (odd and even, one, two) is checked, here in an odd-sized volume (13³: the
+/// seed's one-cell-per-invocation variant, partial workgroups on every axis) with random
+/// occluders; and zero iterations give the injected volume bit for bit at this size too.
+#[test]
+fn every_iteration_count_in_an_odd_cascade_matches_the_cpu() {
+    let ctx = ctx();
+    let (v, g) = random_volume(13);
+    for iterations in 1..=9 {
+        check(
+            &format!("13³ clamp+occlusion, {iterations} iterations"),
+            &ctx,
+            &v,
+            Some(&g),
+            &options(iterations, true, true),
+        );
+    }
+    check(
+        "13³ linear, 5 iterations",
+        &ctx,
+        &v,
+        None,
+        &options(5, false, false),
+    );
+    let mut pass = LpvPropagationPass::new(&ctx, &[13]).unwrap();
+    pass.fill(&ctx, f32::NAN);
+    let gpu = pass
+        .propagate(&ctx, &v, Some(&g), &options(0, true, true))
+        .unwrap();
+    assert_eq!(gpu[0].as_slice(), v[0].as_slice());
 }
 
 #[test]

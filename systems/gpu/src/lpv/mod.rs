@@ -70,7 +70,9 @@ const GROUP: u32 = 8;
 struct Params {
     n: u32,
     clamp: u32,
-    _pad: [u32; 2],
+    /// 1: the seed also writes the accumulator (`prepare.wgsl`).
+    seed_acc: u32,
+    _pad: u32,
 }
 
 /// One neighbour's transfer constants, as the shader's `Transfer` struct.
@@ -143,8 +145,10 @@ pub struct LpvPropagationPass {
     cascades: Vec<Cascade>,
     /// The step's variants, `steps[occlude][kind]` (`propagate.wgsl`'s `OCCLUDE` and `KIND`).
     steps: [[wgpu::ComputePipeline; 4]; 2],
-    /// The injected volume into the first step's texture and the accumulator.
+    /// The injected volume into the first step's texture and the accumulator, for even and
+    /// odd resolutions.
     seed_pipeline: wgpu::ComputePipeline,
+    seed_odd_pipeline: wgpu::ComputePipeline,
     /// The geometry volume into its texture.
     geometry_pipeline: wgpu::ComputePipeline,
 }
@@ -379,6 +383,13 @@ impl LpvPropagationPass {
                 cascades,
                 steps: [false, true].map(|o| [0, 1, 2, 3].map(|k| step(o, k))),
                 seed_pipeline: compute_pipeline(d, "lpv seed", &pl, &prepare_module, "seed"),
+                seed_odd_pipeline: compute_pipeline(
+                    d,
+                    "lpv seed (odd N)",
+                    &pl,
+                    &prepare_module,
+                    "seed_odd",
+                ),
                 geometry_pipeline: compute_pipeline(
                     d,
                     "lpv geometry texture",
@@ -470,11 +481,12 @@ impl LpvPropagationPass {
         options
             .validate()
             .map_err(|e| GpuError::Unsupported(e.to_string()))?;
-        for c in &self.cascades {
+        for (k, c) in self.cascades.iter().enumerate() {
             let params = Params {
                 n: c.n,
                 clamp: options.clamp as u32,
-                _pad: [0; 2],
+                seed_acc: (!on(k) || options.iterations == 0) as u32,
+                _pad: 0,
             };
             ctx.queue
                 .write_buffer(&c.params, 0, bytemuck::bytes_of(&params));
@@ -489,10 +501,16 @@ impl LpvPropagationPass {
         };
         // Every cascade's injected volume into its first step's texture and its accumulator
         // (the result of a cascade that does not propagate).
-        pass.set_pipeline(&self.seed_pipeline);
         for c in &self.cascades {
+            let n3 = c.n.pow(3);
+            let (pipeline, invocations) = if c.n % 2 == 0 {
+                (&self.seed_pipeline, n3 / 4)
+            } else {
+                (&self.seed_odd_pipeline, n3)
+            };
+            pass.set_pipeline(pipeline);
             pass.set_bind_group(0, &c.prepare, &[]);
-            dispatch(&mut pass, c.n);
+            pass.dispatch_workgroups(invocations.div_ceil(64), 1, 1);
         }
         let occluded = |k: usize| {
             on(k) && options.occlusion && self.cascades[k].has_geometry && options.iterations > 1

@@ -10,32 +10,80 @@
 struct Params {
     n: u32,
     clamp: u32,
-    _pad0: u32,
-    _pad1: u32,
+    // 1: the seed also writes the accumulator (a cascade that does not propagate).
+    seed_acc: u32,
+    _pad: u32,
 }
 
 @group(0) @binding(0) var<uniform> params: Params;
-@group(0) @binding(1) var<storage, read> injected: array<f32>;
+// The planar volumes as vec4: four consecutive floats of one coefficient plane.
+@group(0) @binding(1) var<storage, read> injected: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read> geometry: array<f32>;
 @group(0) @binding(3) var light: texture_storage_3d<rgba32float, write>;
 @group(0) @binding(4) var<storage, read_write> acc: array<vec4<f32>>;
 @group(0) @binding(5) var gv: texture_storage_3d<rgba32float, write>;
 
-@compute @workgroup_size(8, 8, 1)
+// Cell index `cell`'s texel in the padded light texture, colour `k`.
+fn texel(cell: u32, k: u32) -> vec3<i32> {
+    let n = params.n;
+    let x = cell % n;
+    let y = (cell / n) % n;
+    let z = cell / (n * n) + k * (n + 2u);
+    return vec3<i32>(vec3<u32>(x, y, z) + vec3<u32>(1u));
+}
+
+// Four consecutive cells 4j … 4j + 3 per invocation (N even, so N³ is a multiple of 4 and
+// every plane starts on a vec4): 12 vec4 loads for 4 cells, where one cell per invocation
+// needs 12 scalar loads.
+@compute @workgroup_size(64, 1, 1)
 fn seed(@builtin(global_invocation_id) gid: vec3<u32>) {
     let n = params.n;
-    if gid.x >= n || gid.y >= n || gid.z >= n {
+    let q = n * n * n / 4u;
+    let j = gid.x;
+    if j >= q {
         return;
     }
-    let n3 = n * n * n;
-    let cell = (gid.z * n + gid.y) * n + gid.x;
-    let p = vec3<i32>(gid) + vec3<i32>(1);
-    let slab = i32(n) + 2;
     for (var k = 0u; k < 3u; k++) {
-        let i = 4u * k * n3 + cell;
-        let v = vec4<f32>(injected[i], injected[i + n3], injected[i + 2u * n3], injected[i + 3u * n3]);
-        textureStore(light, p + vec3<i32>(0, 0, i32(k) * slab), v);
-        acc[3u * cell + k] = v;
+        // Coefficient planes 4k … 4k + 3 at cells 4j … 4j + 3; transposed, one vec4 per cell.
+        let c0 = injected[4u * k * q + j];
+        let c1 = injected[(4u * k + 1u) * q + j];
+        let c2 = injected[(4u * k + 2u) * q + j];
+        let c3 = injected[(4u * k + 3u) * q + j];
+        let v = array<vec4<f32>, 4>(
+            vec4<f32>(c0.x, c1.x, c2.x, c3.x),
+            vec4<f32>(c0.y, c1.y, c2.y, c3.y),
+            vec4<f32>(c0.z, c1.z, c2.z, c3.z),
+            vec4<f32>(c0.w, c1.w, c2.w, c3.w),
+        );
+        for (var i = 0u; i < 4u; i++) {
+            let cell = 4u * j + i;
+            textureStore(light, texel(cell, k), v[i]);
+            if params.seed_acc != 0u {
+                acc[3u * cell + k] = v[i];
+            }
+        }
+    }
+}
+
+// The same for odd N, one cell per invocation.
+@compute @workgroup_size(64, 1, 1)
+fn seed_odd(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let n = params.n;
+    let n3 = n * n * n;
+    let cell = gid.x;
+    if cell >= n3 {
+        return;
+    }
+    for (var k = 0u; k < 3u; k++) {
+        var v = vec4<f32>(0.0);
+        for (var c = 0u; c < 4u; c++) {
+            let i = (4u * k + c) * n3 + cell;
+            v[c] = injected[i / 4u][i % 4u];
+        }
+        textureStore(light, texel(cell, k), v);
+        if params.seed_acc != 0u {
+            acc[3u * cell + k] = v;
+        }
     }
 }
 
