@@ -166,7 +166,11 @@ fn random_volume(n: u32) -> (Vec<ShVolume>, Vec<GeometryVolume>) {
     for cell in 0..(n as usize).pow(3) {
         for colour in 0..3 {
             if pick() < 0.1 {
-                v.add_to_cell(colour, cell, sh::scale(sh::cosine_lobe(dir()), 100.0 * pick()));
+                v.add_to_cell(
+                    colour,
+                    cell,
+                    sh::scale(sh::cosine_lobe(dir()), 100.0 * pick()),
+                );
             }
         }
     }

@@ -18,21 +18,37 @@
 //! project's 2-core VM, 2026-12-15, `cargo test -p eyelight-gpu --test lpv_propagation --
 //! --nocapture` prints each), against the test's bound of 10⁻⁶.
 //!
-//! Buffers are the specification's flat layouts (`eyelight_lpv` crate documentation): a light
-//! volume is `12·N³` f32, a geometry volume `4·(N+1)³` f32. The GPU injection (`crate::inject`)
-//! writes them in place ([`LpvPropagationPass::injected_buffer`],
+//! Buffers are the specification's flat layouts (`eyelight_lpv` crate documentation): an
+//! injected light volume is `12·N³` f32, a geometry volume `4·(N+1)³` f32. The GPU injection
+//! (`crate::inject`) writes them in place ([`LpvPropagationPass::injected_buffer`],
 //! [`LpvPropagationPass::geometry_buffer`]); [`LpvPropagationPass::upload`] copies volumes
-//! injected on the CPU (`eyelight_lpv::inject_*`) instead. [`lookup`] reads the accumulated
-//! volumes back out per pixel.
+//! injected on the CPU (`eyelight_lpv::inject_*`) instead. The accumulator is packed for the
+//! lookup (one `vec4` per cell and colour, [`LpvPropagationPass::accumulator`]); [`lookup`]
+//! reads it per pixel.
 //!
-//! Per call of [`LpvPropagationPass::encode`]: two 16-byte uniform writes per cascade, two
-//! buffer copies per cascade, with occlusion one dispatch per cascade that computes the 30
-//! face transmittances of every cell once (`30·N³` f32, as the CPU specification does; the
-//! same expressions, so the same bits as evaluating them in every step), and `iterations`
-//! dispatches per cascade of `⌈N/8⌉² · N` workgroups of 8 × 8 (at least the 8-lane SIMD width
-//! of lavapipe in x). A step reads 72 source floats and, occluded, 30 transmittances per cell
-//! (96 geometry-volume floats before), and keeps its 12 sums in three `vec4` registers.
-//! Nothing is allocated after [`LpvPropagationPass::new`].
+//! Laid out for lavapipe, where the "GPU" is the CPU's SIMD lanes (8 × f32 on the project's
+//! VM): a storage-buffer load or store of a varying address is a loop over the lanes with a
+//! bounds branch per component, a texel fetch one gathered 16-byte load per lane, a texel
+//! store four lane loops. So the steps keep the light in 3D `rgba32float` textures padded with
+//! zero cells (no bounds tests), evaluate the 30 face transmittances from the 8 geometry
+//! texels at each cell's corners (no stored table: its fetches would be as many, plus 32 store
+//! loops per cell), and write the running sum every second step (`propagate.wgsl`).
+//! Per call of [`LpvPropagationPass::encode`]: one 16-byte uniform write per cascade; per
+//! cascade one seed dispatch (`prepare.wgsl`: the injected volume into the first step's
+//! texture, four cells per invocation as `vec4` loads), with occlusion one dispatch copying the
+//! geometry volume into its texture, and `iterations` dispatches of `⌈N/8⌉² · N` workgroups of
+//! 8 × 8, each step a pipeline variant (occluded or not; light only, light and sum, or the last
+//! step writing the accumulator). A cell fetches 18 light texels (and 8 geometry texels when
+//! occluded, 6 more when it keeps the sum) and stores 3 (6).
+//!
+//! Measured on lavapipe beside the CPU specification in the same process (`cargo run
+//! --profile test -p eyelight-gpu --example lpv_ratio`, BENCHMARKS.md): the storage-buffer
+//! version of the same step (planar buffers, a stored transmittance table) took 6.4× the CPU
+//! specification's time, this one about 1.6×. Tried and dropped: one invocation per column of
+//! cells walking z (the lower neighbour, the cell and the geometry texels at its lower corners
+//! carried between cells: 19 fetches per cell instead of 26, but slower, the carried state
+//! spills), the clamp as a pipeline constant (no difference). Nothing is allocated after
+//! [`LpvPropagationPass::new`].
 
 pub mod lookup;
 
