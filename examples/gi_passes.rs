@@ -2,10 +2,12 @@
 //! specification of the same stages, for BENCHMARKS.md:
 //!
 //! ```text
-//! cargo run --release --example gi_passes -- [SCENE.gltf] [WxH ...]
+//! cargo run --release --example gi_passes -- [SCENE.gltf] [WxH ...] [--half-lookup]
 //! ```
 //!
-//! (default: assets/scenes/cornell.gltf at 1280x720 and 1920x1080). Each GPU stage is encoded
+//! (default: assets/scenes/cornell.gltf at 1280x720 and 1920x1080; `--half-lookup`: the
+//! lookup at half resolution with its depth- and normal-aware upsample,
+//! `GiSettings::half_resolution_lookup`). Each GPU stage is encoded
 //! alone, submitted and waited for, so a wall time includes one submit and one wait; beside it,
 //! where the adapter has timestamp queries, the stage's GPU time (`eyelight_gpu::timing`: the
 //! timestamps around the stage's commands, without the submit and the wait). The median of
@@ -46,11 +48,16 @@ fn main() -> Result<()> {
     if sizes.is_empty() {
         sizes = vec![(1280, 720), (1920, 1080)];
     }
+    // The lookup at half resolution (`GiSettings::half_resolution_lookup`).
+    let half = args.iter().any(|a| a == "--half-lookup");
     let scene = load_gltf(std::path::Path::new(&scene_path), &LoadOptions::default())
         .with_context(|| scene_path.clone())?
         .scene;
     let ctx = GpuContext::new()?;
     println!("scene {scene_path}, adapter {}", ctx.describe());
+    if half {
+        println!("the lookup at half resolution (--half-lookup)");
+    }
     let objects = ObjectIndex::of(&scene);
     let data = scene_data(&scene, &objects);
     let buffers = SceneBuffers::new(&ctx, &data)?;
@@ -205,7 +212,11 @@ fn main() -> Result<()> {
                     &settings.lookup,
                     Some(&active),
                 )?;
-                lookup.encode_compose(enc, &compose);
+                if half {
+                    lookup.encode_compose_half(&ctx, enc, &compose);
+                } else {
+                    lookup.encode_compose(enc, &compose);
+                }
                 Ok(())
             })?;
             let t0 = Instant::now();

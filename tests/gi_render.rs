@@ -196,6 +196,53 @@ fn lpv_frame_is_direct_plus_indirect_and_static_frames_skip_exactly() {
     assert_eq!((third.report.lpv_runs, third.report.lpv_skips), (1, 0));
 }
 
+/// The lookup at half resolution (`GiSettings::half_resolution_lookup`) against every pixel
+/// looked up, on two scenes at 640×360: the looked-up pixels (2i, 2j) carry the same
+/// indirect term bit for bit, every other pixel's indirect term is finite and non-negative,
+/// and the indirect terms agree by the golden metric (relative RMS of log luminance) within
+/// `HALF_RMS_LOG`, the whole frames within three quarters of the golden threshold. Measured
+/// (printed, lavapipe, 2026-12-25): indirect 0.124 (Cornell box), 0.168 (corridor); frame
+/// 0.0058, 0.0108. Most of it is where the full lookup's indirect term itself has one-pixel
+/// lines and steps on a flat surface (its neighbours pass the same-surface test), which a
+/// quarter of the samples cannot carry; at 160×120 the Cornell frame's 0.027 exceeds the golden threshold: the
+/// reason the option is off by default.
+#[test]
+fn the_half_resolution_lookup_matches_the_full_one_where_it_looks_up_and_nearly_elsewhere() {
+    const HALF_RMS_LOG: f64 = 0.25;
+    let (w, h) = (640, 360);
+    for name in ["cornell.gltf", "corridor.gltf"] {
+        let sc = scene(name);
+        let mut full = GpuRenderer::with_gi(&sc, w, h, Some(GiSettings::default())).unwrap();
+        let half_settings = GiSettings {
+            half_resolution_lookup: true,
+            ..GiSettings::default()
+        };
+        let mut half = GpuRenderer::with_gi(&sc, w, h, Some(half_settings)).unwrap();
+        let input = inputs(&sc, &full);
+        let f = full.render(&input).unwrap();
+        let g = half.render(&input).unwrap();
+        let fi = full.read_indirect().unwrap().unwrap();
+        let gi = half.read_indirect().unwrap().unwrap();
+        assert!(fi.iter().flatten().any(|&x| x > 0.0), "{name}: no indirect light");
+        for (i, (a, b)) in fi.iter().zip(&gi).enumerate() {
+            let (x, y) = (i as u32 % w, i as u32 / w);
+            assert!(b.iter().all(|v| v.is_finite() && *v >= 0.0), "{name} {x},{y}: {b:?}");
+            if x % 2 == 0 && y % 2 == 0 {
+                let bits = |p: &[f32; 3]| p.map(f32::to_bits);
+                assert_eq!(bits(a), bits(b), "{name}: looked-up pixel {x},{y} differs");
+            }
+        }
+        let (indirect_rms, _) = log_rms(&gi, &fi);
+        let (frame_rms, _) = log_rms(&g.pixels, &f.pixels);
+        println!(
+            "{name}: half-resolution lookup against full, relative RMS of log luminance: \
+             indirect {indirect_rms:.4}, frame {frame_rms:.4}"
+        );
+        assert!(indirect_rms < HALF_RMS_LOG, "{name}: indirect {indirect_rms}");
+        assert!(frame_rms < 0.75 * GOLDEN_RMS_LOG, "{name}: frame {frame_rms}");
+    }
+}
+
 /// Relative RMS of log luminance and the per-pixel |ln ratio| image.
 fn log_rms(a: &[[f32; 3]], b: &[[f32; 3]]) -> (f64, Vec<[f32; 3]>) {
     let mut sum = 0.0f64;

@@ -52,6 +52,9 @@ pub struct GiSettings {
     /// Propagate only the cascades something was injected into (default true; exact: an
     /// empty cascade propagates to zeros). Costs one wait for the injection's counters.
     pub skip_empty: bool,
+    /// Look the indirect light up at half resolution with a depth- and normal-aware upsample
+    /// ([`LpvLookupPass::encode_compose_half`]; default false: every pixel looked up).
+    pub half_resolution_lookup: bool,
     /// Skip injection and propagation of a frame whose inputs equal the previous frame's
     /// (default true; exact, module documentation). `false` only to measure what the skip
     /// saves (the root crate's `examples/skip_rules.rs`): there is no reason to turn it off.
@@ -68,6 +71,7 @@ impl Default for GiSettings {
             camera_surfels: true,
             surface_samples: true,
             skip_empty: true,
+            half_resolution_lookup: false,
             skip_static: true,
         }
     }
@@ -325,7 +329,12 @@ impl GiPasses {
             self.injected_now = true;
             self.key = key;
         }
-        self.lookup.encode_compose(&mut enc, &self.compose);
+        if self.settings.half_resolution_lookup {
+            self.lookup
+                .encode_compose_half(ctx, &mut enc, &self.compose);
+        } else {
+            self.lookup.encode_compose(&mut enc, &self.compose);
+        }
         self.mark(&mut enc, Stage::Lookup);
         Ok(enc)
     }

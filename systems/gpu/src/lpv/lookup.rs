@@ -7,19 +7,22 @@
 //! propagation writes them packed: one `vec4` per cascade, cell and colour, so a trilinear
 //! corner is three 16-byte loads instead of twelve scalar ones from planes `N³` apart). Tolerance against the CPU: the same f32 expressions in the same order; a
 //! device may fuse multiply-adds, so values agree to a few ulps of the largest term
-//! (`tests/gi.rs` states the bound).
+//! (`tests/gi.rs` states the bound). [`LpvLookupPass::encode_compose_half`] looks up a
+//! quarter of the pixels and upsamples by the G-buffer (off by default; docs/gpu-speed.md).
 
 use super::LpvPropagationPass;
 use super::MAX_CASCADES;
 use crate::context::new_buffer;
 use crate::context::{GpuContext, GpuError};
 use crate::direct::pipeline::{
-    buffer_group, compute_pipeline, layouts, shader, storage_entry, texture_entry, uniform_entry,
+    buffer_group, compute_pipeline, layouts, shader, storage_entry, texture_entry,
+    texture_entry_dim, uniform_entry,
 };
 use crate::direct::DirectRenderer;
 use bytemuck::{Pod, Zeroable};
 use eyelight_lpv::{Cascade, LookupOptions};
 use std::sync::atomic::{AtomicU32, Ordering};
+use std::sync::OnceLock;
 
 /// The lookup shader (with the G-buffer position reconstruction, `direct::POSITION_SHADER`).
 pub const LOOKUP_SHADER: &str = concat!(
@@ -50,6 +53,18 @@ pub struct LpvLookupPass {
     size: (u32, u32),
     /// Bit k: cascade k is looked up (set by [`Self::encode_volumes_active`]).
     active: AtomicU32,
+    /// The half-resolution lookup's texture and pipelines, made on first use.
+    half: OnceLock<Half>,
+}
+
+/// The half-resolution lookup (`lookup_half`, `compose_half` in `lookup.wgsl`): the
+/// irradiance at the pixels (2i, 2j) in a `⌈w/2⌉ × ⌈h/2⌉` texture, written by the first
+/// pipeline, read by the second.
+struct Half {
+    write: wgpu::BindGroup,
+    read: wgpu::BindGroup,
+    lookup: wgpu::ComputePipeline,
+    compose: wgpu::ComputePipeline,
 }
 
 impl LpvLookupPass {
@@ -107,6 +122,7 @@ impl LpvLookupPass {
             );
             LpvLookupPass {
                 active: AtomicU32::new((1u32 << count) - 1),
+                half: OnceLock::new(),
                 n,
                 count,
                 grid: buf(
@@ -335,6 +351,97 @@ impl LpvLookupPass {
         pass.set_pipeline(&self.compose_pipeline);
         pass.set_bind_group(0, group, &[]);
         pass.dispatch_workgroups(self.size.0.div_ceil(8), self.size.1.div_ceil(8), 1);
+    }
+
+    /// As [`Self::encode_compose`], with the lookup at half resolution: the irradiance is
+    /// looked up at the pixels `(2i, 2j)` (a quarter of them) and every other pixel takes the
+    /// mean of its nearest looked-up neighbours on the same surface (normal within 18°, point
+    /// within a quarter of the finest cell of its tangent plane), or its own lookup where
+    /// none is (`lookup.wgsl`). The looked-up pixels get the full-resolution values exactly.
+    pub fn encode_compose_half(
+        &self,
+        ctx: &GpuContext,
+        enc: &mut wgpu::CommandEncoder,
+        group: &wgpu::BindGroup,
+    ) {
+        let half = self.half.get_or_init(|| self.make_half(ctx));
+        let (w, h) = ((self.size.0).div_ceil(2), (self.size.1).div_ceil(2));
+        let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("lpv compose (half-resolution lookup)"),
+            timestamp_writes: None,
+        });
+        pass.set_pipeline(&half.lookup);
+        pass.set_bind_group(0, group, &[]);
+        pass.set_bind_group(1, &half.write, &[]);
+        pass.dispatch_workgroups(w.div_ceil(8), h.div_ceil(8), 1);
+        pass.set_pipeline(&half.compose);
+        pass.set_bind_group(1, &half.read, &[]);
+        pass.dispatch_workgroups(self.size.0.div_ceil(8), self.size.1.div_ceil(8), 1);
+    }
+
+    fn make_half(&self, ctx: &GpuContext) -> Half {
+        let d = &ctx.device;
+        let texture = d.create_texture(&wgpu::TextureDescriptor {
+            label: Some("lpv half-resolution irradiance"),
+            size: wgpu::Extent3d {
+                width: self.size.0.div_ceil(2),
+                height: self.size.1.div_ceil(2),
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba32Float,
+            usage: wgpu::TextureUsages::STORAGE_BINDING | wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&Default::default());
+        let write_layout = d.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("lpv half write"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::COMPUTE,
+                ty: wgpu::BindingType::StorageTexture {
+                    access: wgpu::StorageTextureAccess::WriteOnly,
+                    format: wgpu::TextureFormat::Rgba32Float,
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                },
+                count: None,
+            }],
+        });
+        let read_layout = d.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("lpv half read"),
+            entries: &[texture_entry_dim(
+                1,
+                wgpu::TextureSampleType::Float { filterable: false },
+                wgpu::TextureViewDimension::D2,
+            )],
+        });
+        let group = |layout: &wgpu::BindGroupLayout, binding| {
+            d.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("lpv half"),
+                layout,
+                entries: &[wgpu::BindGroupEntry {
+                    binding,
+                    resource: wgpu::BindingResource::TextureView(&view),
+                }],
+            })
+        };
+        let module = shader(d, "lpv/lookup.wgsl (half)", LOOKUP_SHADER);
+        let pipeline = |second: &wgpu::BindGroupLayout, entry: &str| {
+            let layout = d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("lpv half"),
+                bind_group_layouts: &[Some(&self.compose_layout), Some(second)],
+                immediate_size: 0,
+            });
+            compute_pipeline(d, "lpv half", &layout, &module, entry)
+        };
+        Half {
+            write: group(&write_layout, 0),
+            read: group(&read_layout, 1),
+            lookup: pipeline(&write_layout, "lookup_half"),
+            compose: pipeline(&read_layout, "compose_half"),
+        }
     }
 
     /// The indirect term of the last composed frame: `3·w·h` f32, cd/m², row-major

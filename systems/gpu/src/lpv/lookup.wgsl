@@ -232,3 +232,116 @@ fn eye_lpv() {
     out[1] = e.g;
     out[2] = e.b;
 }
+
+// The lookup at half resolution with a depth- and normal-aware upsample (joint bilateral
+// upsampling, Kopf, Cohen, Lischinski & Uyttendaele, SIGGRAPH 2007, with the G-buffer as the
+// guide): `lookup_half` evaluates E at the pixels (2i, 2j) only; `compose_half` gives every
+// other pixel the bilinear mean of its two or four nearest evaluated neighbours, each weighted
+// by whether it lies on the pixel's surface — its normal within `HALF_NORMAL` (cosine) of the
+// pixel's and its point within `HALF_PLANE` of the finest cell size from the pixel's tangent
+// plane — and evaluates E itself where no neighbour qualifies (edges, thin objects). An
+// evaluated pixel keeps its own E: the same bits as the full-resolution composition there.
+@group(1) @binding(0) var half_out: texture_storage_2d<rgba32float, write>;
+@group(1) @binding(1) var half_in: texture_2d<f32>;
+
+const HALF_NORMAL: f32 = 0.95;
+const HALF_PLANE: f32 = 0.25;
+
+// Pixel `px`'s world point and unit normal, or w = 0 where it holds no surface.
+struct Surface {
+    p: vec4<f32>,
+    n: vec3<f32>,
+}
+
+fn surface(px: vec2<u32>) -> Surface {
+    let q = vec2<i32>(px);
+    if textureLoad(g_material, q, 0).x == 0u {
+        return Surface(vec4<f32>(0.0), vec3<f32>(0.0));
+    }
+    let depth = textureLoad(g_depth, q, 0);
+    let p = gbuffer_point(
+        view.eye, view.forward, view.right.xyz, view.up.xyz, view.size.xy, px, depth,
+    ).p;
+    return Surface(vec4<f32>(p, 1.0), normalize(textureLoad(g_normal, q, 0).xyz));
+}
+
+@compute @workgroup_size(8, 8, 1)
+fn lookup_half(@builtin(global_invocation_id) id: vec3<u32>) {
+    let px = 2u * id.xy;
+    if (px.x >= view.size.x || px.y >= view.size.y) {
+        return;
+    }
+    let s = surface(px);
+    var e = vec3<f32>(0.0);
+    if (s.p.w > 0.0) {
+        e = irradiance(s.p.xyz, s.n);
+    }
+    textureStore(half_out, vec2<i32>(id.xy), vec4<f32>(e, 1.0));
+}
+
+// The weight of evaluated pixel `(2i, 2j)` = `c` for the pixel at surface `s`: 1 on the same
+// surface, 0 off it.
+fn half_weight(s: Surface, c: vec2<u32>) -> f32 {
+    let o = surface(2u * c);
+    if (o.p.w == 0.0) {
+        return 0.0;
+    }
+    let plane = abs(dot(s.n, o.p.xyz - s.p.xyz));
+    let on = dot(s.n, o.n) >= HALF_NORMAL && plane <= HALF_PLANE * grid.cascades[0].w;
+    return select(0.0, 1.0, on);
+}
+
+@compute @workgroup_size(8, 8, 1)
+fn compose_half(@builtin(global_invocation_id) id: vec3<u32>) {
+    let w = view.size.x;
+    let h = view.size.y;
+    if (id.x >= w || id.y >= h) {
+        return;
+    }
+    let i = id.y * w + id.x;
+    let s = surface(id.xy);
+    var l = vec3<f32>(0.0);
+    if (s.p.w > 0.0) {
+        let albedo = textureLoad(g_albedo, vec2<i32>(id.xy), 0).rgb;
+        var e = vec3<f32>(0.0);
+        let c0 = id.xy / 2u;
+        let odd = id.xy % 2u;
+        if (odd.x == 0u && odd.y == 0u) {
+            e = textureLoad(half_in, vec2<i32>(c0), 0).rgb;
+        } else {
+            // The evaluated neighbours: (2i, 2j) below and (2i + 2, 2j + 2) above on the odd
+            // axes, each at half a step (bilinear weight ½ per odd axis).
+            let last = (view.size.xy - 1u) / 2u;
+            let c1 = min(c0 + odd, last);
+            var sum = vec3<f32>(0.0);
+            var total = 0.0;
+            for (var k = 0u; k < 4u; k++) {
+                let pick = vec2<u32>(k & 1u, k >> 1u);
+                if (any(pick > odd)) {
+                    continue;
+                }
+                let c = select(c0, c1, pick == vec2<u32>(1u));
+                let wk = half_weight(s, c);
+                sum += wk * textureLoad(half_in, vec2<i32>(c), 0).rgb;
+                total += wk;
+            }
+            if (total > 0.0) {
+                e = sum / total;
+            } else {
+                e = irradiance(s.p.xyz, s.n);
+            }
+        }
+        l = albedo * e / PI;
+        if (view.sky.w > 0.5) {
+            surface_e[3u * i] += e.r;
+            surface_e[3u * i + 1u] += e.g;
+            surface_e[3u * i + 2u] += e.b;
+        }
+    }
+    indirect[3u * i] = l.r;
+    indirect[3u * i + 1u] = l.g;
+    indirect[3u * i + 2u] = l.b;
+    hdr[3u * i] += l.r;
+    hdr[3u * i + 1u] += l.g;
+    hdr[3u * i + 2u] += l.b;
+}
