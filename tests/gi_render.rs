@@ -223,10 +223,16 @@ fn the_half_resolution_lookup_matches_the_full_one_where_it_looks_up_and_nearly_
         let g = half.render(&input).unwrap();
         let fi = full.read_indirect().unwrap().unwrap();
         let gi = half.read_indirect().unwrap().unwrap();
-        assert!(fi.iter().flatten().any(|&x| x > 0.0), "{name}: no indirect light");
+        assert!(
+            fi.iter().flatten().any(|&x| x > 0.0),
+            "{name}: no indirect light"
+        );
         for (i, (a, b)) in fi.iter().zip(&gi).enumerate() {
             let (x, y) = (i as u32 % w, i as u32 / w);
-            assert!(b.iter().all(|v| v.is_finite() && *v >= 0.0), "{name} {x},{y}: {b:?}");
+            assert!(
+                b.iter().all(|v| v.is_finite() && *v >= 0.0),
+                "{name} {x},{y}: {b:?}"
+            );
             if x % 2 == 0 && y % 2 == 0 {
                 let bits = |p: &[f32; 3]| p.map(f32::to_bits);
                 assert_eq!(bits(a), bits(b), "{name}: looked-up pixel {x},{y} differs");
@@ -238,8 +244,14 @@ fn the_half_resolution_lookup_matches_the_full_one_where_it_looks_up_and_nearly_
             "{name}: half-resolution lookup against full, relative RMS of log luminance: \
              indirect {indirect_rms:.4}, frame {frame_rms:.4}"
         );
-        assert!(indirect_rms < HALF_RMS_LOG, "{name}: indirect {indirect_rms}");
-        assert!(frame_rms < 0.75 * GOLDEN_RMS_LOG, "{name}: frame {frame_rms}");
+        assert!(
+            indirect_rms < HALF_RMS_LOG,
+            "{name}: indirect {indirect_rms}"
+        );
+        assert!(
+            frame_rms < 0.75 * GOLDEN_RMS_LOG,
+            "{name}: frame {frame_rms}"
+        );
     }
 }
 
