@@ -37,7 +37,7 @@ const COSINE_LOBE_C1: f32 = 1.0233267;
 const PI: f32 = 3.14159265358979;
 
 @group(0) @binding(0) var<uniform> grid: Grid;
-// Every cascade's accumulated light volume, packed (`pack.wgsl`): the SH of colour c of cell
+// Every cascade's accumulated light volume, packed (the last step of `propagate.wgsl`): the SH of colour c of cell
 // `cell` of cascade k at 3 · (k · N³ + cell) + c.
 @group(0) @binding(1) var<storage, read> volumes: array<vec4<f32>>;
 // lookup_points: (p, 0), (n, 0) per point; out: 3 f32 per point.
