@@ -18,21 +18,37 @@
 //! project's 2-core VM, 2026-12-15, `cargo test -p eyelight-gpu --test lpv_propagation --
 //! --nocapture` prints each), against the test's bound of 10⁻⁶.
 //!
-//! Buffers are the specification's flat layouts (`eyelight_lpv` crate documentation): a light
-//! volume is `12·N³` f32, a geometry volume `4·(N+1)³` f32. The GPU injection (`crate::inject`)
-//! writes them in place ([`LpvPropagationPass::injected_buffer`],
+//! Buffers are the specification's flat layouts (`eyelight_lpv` crate documentation): an
+//! injected light volume is `12·N³` f32, a geometry volume `4·(N+1)³` f32. The GPU injection
+//! (`crate::inject`) writes them in place ([`LpvPropagationPass::injected_buffer`],
 //! [`LpvPropagationPass::geometry_buffer`]); [`LpvPropagationPass::upload`] copies volumes
-//! injected on the CPU (`eyelight_lpv::inject_*`) instead. [`lookup`] reads the accumulated
-//! volumes back out per pixel.
+//! injected on the CPU (`eyelight_lpv::inject_*`) instead. The accumulator is packed for the
+//! lookup (one `vec4` per cell and colour, [`LpvPropagationPass::accumulator`]); [`lookup`]
+//! reads it per pixel.
 //!
-//! Per call of [`LpvPropagationPass::encode`]: two 16-byte uniform writes per cascade, two
-//! buffer copies per cascade, with occlusion one dispatch per cascade that computes the 30
-//! face transmittances of every cell once (`30·N³` f32, as the CPU specification does; the
-//! same expressions, so the same bits as evaluating them in every step), and `iterations`
-//! dispatches per cascade of `⌈N/8⌉² · N` workgroups of 8 × 8 (at least the 8-lane SIMD width
-//! of lavapipe in x). A step reads 72 source floats and, occluded, 30 transmittances per cell
-//! (96 geometry-volume floats before), and keeps its 12 sums in three `vec4` registers.
-//! Nothing is allocated after [`LpvPropagationPass::new`].
+//! Laid out for lavapipe, where the "GPU" is the CPU's SIMD lanes (8 × f32 on the project's
+//! VM): a storage-buffer load or store of a varying address is a loop over the lanes with a
+//! bounds branch per component, a texel fetch one gathered 16-byte load per lane, a texel
+//! store four lane loops. So the steps keep the light in 3D `rgba32float` textures padded with
+//! zero cells (no bounds tests), evaluate the 30 face transmittances from the 8 geometry
+//! texels at each cell's corners (no stored table: its fetches would be as many, plus 32 store
+//! loops per cell), and write the running sum every second step (`propagate.wgsl`).
+//! Per call of [`LpvPropagationPass::encode`]: one 16-byte uniform write per cascade; per
+//! cascade one seed dispatch (`prepare.wgsl`: the injected volume into the first step's
+//! texture, four cells per invocation as `vec4` loads), with occlusion one dispatch copying the
+//! geometry volume into its texture, and `iterations` dispatches of `⌈N/8⌉² · N` workgroups of
+//! 8 × 8, each step a pipeline variant (occluded or not; light only, light and sum, or the last
+//! step writing the accumulator). A cell fetches 18 light texels (and 8 geometry texels when
+//! occluded, 6 more when it keeps the sum) and stores 3 (6).
+//!
+//! Measured on lavapipe beside the CPU specification in the same process (`cargo run
+//! --profile test -p eyelight-gpu --example lpv_ratio`, BENCHMARKS.md): the storage-buffer
+//! version of the same step (planar buffers, a stored transmittance table) took 6.4× the CPU
+//! specification's time, this one about 1.6×. Tried and dropped: one invocation per column of
+//! cells walking z (the lower neighbour, the cell and the geometry texels at its lower corners
+//! carried between cells: 19 fetches per cell instead of 26, but slower, the carried state
+//! spills), the clamp as a pipeline constant (no difference). Nothing is allocated after
+//! [`LpvPropagationPass::new`].
 
 pub mod lookup;
 
@@ -40,6 +56,9 @@ pub use lookup::{LpvLookupPass, LOOKUP_SHADER};
 
 use crate::context::new_buffer;
 use crate::context::{GpuContext, GpuError};
+use crate::direct::pipeline::{
+    compute_pipeline, layouts, shader, storage_entry, texture_entry_dim, uniform_entry,
+};
 use bytemuck::{Pod, Zeroable};
 use eyelight_lpv::propagate::{
     FRONT_SOLID_ANGLE, NEIGHBOURS, SIDE_AXIAL, SIDE_LATERAL, SIDE_SOLID_ANGLE,
@@ -49,6 +68,9 @@ use eyelight_lpv::{GeometryVolume, PropagationOptions, ShVolume};
 
 /// The propagation shader.
 pub const PROPAGATE_SHADER: &str = include_str!("propagate.wgsl");
+
+/// The once-per-propagation copies of the injected and geometry volumes into textures.
+pub const PREPARE_SHADER: &str = include_str!("prepare.wgsl");
 
 /// Largest cells per axis a cascade may have (`12·N³` f32 = 96 MiB at 128).
 pub const MAX_RESOLUTION: u32 = 128;
@@ -64,7 +86,8 @@ const GROUP: u32 = 8;
 struct Params {
     n: u32,
     clamp: u32,
-    occlusion: u32,
+    /// 1: the seed also writes the accumulator (`prepare.wgsl`).
+    seed_acc: u32,
     _pad: u32,
 }
 
@@ -114,17 +137,20 @@ fn transfers() -> [Transfer; 6] {
 struct Cascade {
     n: u32,
     injected: wgpu::Buffer,
-    ping: wgpu::Buffer,
-    pong: wgpu::Buffer,
+    /// The steps' light volumes, ping-pong, and the sums of every second step (padded,
+    /// `propagate.wgsl`).
+    light: [wgpu::Texture; 2],
+    sums: [wgpu::Texture; 2],
+    /// The accumulated volume, packed: colour `c` of cell `i` at `vec4` `3·i + c`.
     acc: wgpu::Buffer,
     gv: wgpu::Buffer,
-    params_first: wgpu::Buffer,
-    params_rest: wgpu::Buffer,
-    /// Bind groups: first step (injected copy → pong, no occlusion), later steps pong → ping
-    /// and ping → pong.
-    first: wgpu::BindGroup,
-    from_pong: wgpu::BindGroup,
-    from_ping: wgpu::BindGroup,
+    params: wgpu::Buffer,
+    /// The seed and geometry-texture dispatches.
+    prepare: wgpu::BindGroup,
+    /// Steps: `steps[from][sum]` reads `light[from]`, writes `light[1 − from]`; `sum` 0
+    /// reads the zero texture and writes `sums[0]`, 1 reads `sums[0]` and writes `sums[1]`,
+    /// 2 reads `sums[1]` and writes `sums[0]`.
+    steps: [[wgpu::BindGroup; 3]; 2],
     /// Whether the uploaded geometry volume blocks anything.
     has_geometry: bool,
 }
@@ -133,82 +159,129 @@ struct Cascade {
 /// next (like `eyelight_lpv::Propagator`).
 pub struct LpvPropagationPass {
     cascades: Vec<Cascade>,
-    pipeline: wgpu::ComputePipeline,
-    /// The once-per-propagation face transmittances (`transmittances` entry point).
-    transmit_pipeline: wgpu::ComputePipeline,
+    /// The step's variants, `steps[occlude][kind]` (`propagate.wgsl`'s `OCCLUDE` and `KIND`).
+    steps: [[wgpu::ComputePipeline; 4]; 2],
+    /// The injected volume into the first step's texture and the accumulator, for even and
+    /// odd resolutions.
+    seed_pipeline: wgpu::ComputePipeline,
+    seed_odd_pipeline: wgpu::ComputePipeline,
+    /// The geometry volume into its texture.
+    geometry_pipeline: wgpu::ComputePipeline,
+}
+
+/// A 3D `rgba32float` texture of `w × h × d` texels that the passes read and write.
+fn volume_texture(d: &wgpu::Device, label: &str, w: u32, h: u32, depth: u32) -> wgpu::Texture {
+    d.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d {
+            width: w,
+            height: h,
+            depth_or_array_layers: depth,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D3,
+        format: wgpu::TextureFormat::Rgba32Float,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING
+            | wgpu::TextureUsages::STORAGE_BINDING
+            | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    })
+}
+
+/// Which variant step `i` (1-based) of `iterations` runs and which bind group it takes:
+/// `(kind, from, sum)` as `propagate.wgsl`'s `KIND` and [`Cascade::steps`]. Odd steps keep
+/// the sum (`S_i = (S_{i−2} + L_{i−1}) + L_i`, alternating between the two sum textures, the
+/// first reading the zero texture), even steps only the light; the last step writes the sum
+/// into the accumulator.
+fn step_variant(i: u32, iterations: u32) -> (usize, usize, usize) {
+    let from = ((i - 1) % 2) as usize;
+    let last = i == iterations;
+    // The sum texture odd step i writes: 0 for steps 1, 5, 9, …, 1 for 3, 7, 11, ….
+    let writes = |j: u32| ((j - 1) / 2 % 2) as usize;
+    // The group that reads sum texture `t` (none before step 1).
+    let reading = |t: usize| 1 + t;
+    if i % 2 == 1 {
+        let sum = if i == 1 { 0 } else { reading(1 - writes(i)) };
+        (if last { 2 } else { 1 }, from, sum)
+    } else if last {
+        (3, from, reading(writes(i - 1)))
+    } else {
+        (0, from, 1)
+    }
 }
 
 impl LpvPropagationPass {
     /// Buffers and pipeline for cascades of `resolutions` cells per axis, finest first.
     /// Errors on an empty list, a resolution outside `1..=`[`MAX_RESOLUTION`], or one whose
-    /// buffers exceed the device's storage-binding limit.
+    /// buffers exceed the device's storage-binding or 3D-texture limits.
     pub fn new(ctx: &GpuContext, resolutions: &[u32]) -> Result<LpvPropagationPass, GpuError> {
         if resolutions.is_empty() {
             return Err(GpuError::Unsupported(
                 "an LPV propagation pass with no cascade".into(),
             ));
         }
-        let limit = ctx.device.limits().max_storage_buffer_binding_size;
+        let limits = ctx.device.limits();
+        let limit = limits.max_storage_buffer_binding_size;
+        let tex = limits.max_texture_dimension_3d;
         for &n in resolutions {
             let bytes = 12 * (n as u64).pow(3) * 4;
-            if n == 0 || n > MAX_RESOLUTION || bytes > limit {
+            if n == 0 || n > MAX_RESOLUTION || bytes > limit || 3 * (n + 2) > tex {
                 return Err(GpuError::Unsupported(format!(
-                    "an LPV cascade of {n}³ cells: resolution must be in 1..={MAX_RESOLUTION} \
-                     and 12·N³ f32 within this device's {limit}-byte storage binding limit"
+                    "an LPV cascade of {n}³ cells: resolution must be in 1..={MAX_RESOLUTION}, \
+                     12·N³ f32 within this device's {limit}-byte storage binding limit and \
+                     3·(N + 2) texels within its 3D texture limit of {tex}"
                 )));
             }
         }
         let d = &ctx.device;
         ctx.checked(|| {
-            let module = d.create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some("lpv/propagate.wgsl"),
-                source: wgpu::ShaderSource::Wgsl(PROPAGATE_SHADER.into()),
-            });
-            let entry = |binding, ty| wgpu::BindGroupLayoutEntry {
+            use wgpu::ShaderStages as S;
+            let step_module = shader(d, "lpv/propagate.wgsl", PROPAGATE_SHADER);
+            let prepare_module = shader(d, "lpv/prepare.wgsl", PREPARE_SHADER);
+            let sampled = |binding| {
+                texture_entry_dim(
+                    binding,
+                    wgpu::TextureSampleType::Float { filterable: false },
+                    wgpu::TextureViewDimension::D3,
+                )
+            };
+            let written = |binding| wgpu::BindGroupLayoutEntry {
                 binding,
-                visibility: wgpu::ShaderStages::COMPUTE,
-                ty,
+                visibility: S::COMPUTE,
+                ty: wgpu::BindingType::StorageTexture {
+                    access: wgpu::StorageTextureAccess::WriteOnly,
+                    format: wgpu::TextureFormat::Rgba32Float,
+                    view_dimension: wgpu::TextureViewDimension::D3,
+                },
                 count: None,
             };
-            let uniform = wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Uniform,
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            };
-            let storage = |read_only| wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Storage { read_only },
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            };
-            let layout = d.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                label: Some("lpv propagate"),
-                entries: &[
-                    entry(0, uniform),
-                    entry(1, uniform),
-                    entry(2, storage(true)),
-                    entry(3, storage(false)),
-                    entry(4, storage(false)),
-                    entry(5, storage(true)),
-                    entry(6, storage(false)),
+            let (step_layout, sl) = layouts(
+                d,
+                "lpv propagate",
+                &[
+                    uniform_entry(0, S::COMPUTE),
+                    uniform_entry(1, S::COMPUTE),
+                    sampled(2),
+                    sampled(3),
+                    sampled(4),
+                    written(5),
+                    written(6),
+                    storage_entry(7, S::COMPUTE, false),
                 ],
-            });
-            let pipeline_layout = d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("lpv propagate"),
-                bind_group_layouts: &[Some(&layout)],
-                immediate_size: 0,
-            });
-            let make = |entry: &str| {
-                d.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                    label: Some("lpv propagate"),
-                    layout: Some(&pipeline_layout),
-                    module: &module,
-                    entry_point: Some(entry),
-                    compilation_options: Default::default(),
-                    cache: None,
-                })
-            };
-            let pipeline = make("propagate");
-            let transmit_pipeline = make("transmittances");
+            );
+            let (prepare_layout, pl) = layouts(
+                d,
+                "lpv prepare",
+                &[
+                    uniform_entry(0, S::COMPUTE),
+                    storage_entry(1, S::COMPUTE, true),
+                    storage_entry(2, S::COMPUTE, true),
+                    written(3),
+                    storage_entry(4, S::COMPUTE, false),
+                    written(5),
+                ],
+            );
             use wgpu::BufferUsages as U;
             let buf = |label, size, usage| new_buffer(d, label, size, usage);
             let table = transfers();
@@ -226,55 +299,120 @@ impl LpvPropagationPass {
                     let gv_bytes = 4 * (n as u64 + 1).pow(3) * 4;
                     let rw = U::STORAGE | U::COPY_SRC | U::COPY_DST;
                     let injected = buf("lpv injected", bytes, rw);
-                    let ping = buf("lpv ping", bytes, rw);
-                    let pong = buf("lpv pong", bytes, rw);
                     let acc = buf("lpv accumulator", bytes, rw);
                     let gv = buf("lpv geometry volume", gv_bytes, rw);
-                    let trans = buf(
-                        "lpv face transmittances",
-                        30 * (n as u64).pow(3) * 4,
-                        U::STORAGE,
-                    );
-                    let params = || buf("lpv params", 16, U::UNIFORM | U::COPY_DST);
-                    let (params_first, params_rest) = (params(), params());
-                    let group = |p: &wgpu::Buffer, s: &wgpu::Buffer, t: &wgpu::Buffer| {
-                        let res = [p, &transfer, s, t, &acc, &gv, &trans];
-                        let entries: Vec<wgpu::BindGroupEntry> = res
-                            .iter()
+                    let p = n + 2;
+                    let padded = |label| volume_texture(d, label, p, p, 3 * p);
+                    let light = [0, 1].map(|_| padded("lpv light"));
+                    let sums = [0, 1].map(|_| padded("lpv sum"));
+                    let zero = padded("lpv zero");
+                    let gv_texture = volume_texture(d, "lpv geometry", n + 1, n + 1, n + 1);
+                    let view = |t: &wgpu::Texture| t.create_view(&Default::default());
+                    let light_views = light.each_ref().map(view);
+                    let sum_views = sums.each_ref().map(view);
+                    let zero_view = view(&zero);
+                    let gv_view = view(&gv_texture);
+                    let params = buf("lpv params", 16, U::UNIFORM | U::COPY_DST);
+                    let group = |label, layout, resources: Vec<wgpu::BindingResource>| {
+                        let entries: Vec<wgpu::BindGroupEntry> = resources
+                            .into_iter()
                             .enumerate()
-                            .map(|(i, b)| wgpu::BindGroupEntry {
+                            .map(|(i, resource)| wgpu::BindGroupEntry {
                                 binding: i as u32,
-                                resource: b.as_entire_binding(),
+                                resource,
                             })
                             .collect();
                         d.create_bind_group(&wgpu::BindGroupDescriptor {
-                            label: Some("lpv propagate"),
-                            layout: &layout,
+                            label: Some(label),
+                            layout,
                             entries: &entries,
                         })
                     };
+                    use wgpu::BindingResource::TextureView as T;
+                    let prepare = group(
+                        "lpv prepare",
+                        &prepare_layout,
+                        vec![
+                            params.as_entire_binding(),
+                            injected.as_entire_binding(),
+                            gv.as_entire_binding(),
+                            T(&light_views[0]),
+                            acc.as_entire_binding(),
+                            T(&gv_view),
+                        ],
+                    );
+                    // (read, written) sum textures of `Cascade::steps`' second index.
+                    let sum_pairs = [
+                        (&zero_view, &sum_views[0]),
+                        (&sum_views[0], &sum_views[1]),
+                        (&sum_views[1], &sum_views[0]),
+                    ];
+                    let steps = [0, 1].map(|from| {
+                        sum_pairs.map(|(sum_in, sum_out)| {
+                            group(
+                                "lpv propagate",
+                                &step_layout,
+                                vec![
+                                    params.as_entire_binding(),
+                                    transfer.as_entire_binding(),
+                                    T(&light_views[from]),
+                                    T(sum_in),
+                                    T(&gv_view),
+                                    T(&light_views[1 - from]),
+                                    T(sum_out),
+                                    acc.as_entire_binding(),
+                                ],
+                            )
+                        })
+                    });
                     Cascade {
                         n,
-                        first: group(&params_first, &ping, &pong),
-                        from_pong: group(&params_rest, &pong, &ping),
-                        from_ping: group(&params_rest, &ping, &pong),
                         injected,
-                        ping,
-                        pong,
+                        light,
+                        sums,
                         acc,
                         gv,
-                        params_first,
-                        params_rest,
+                        params,
+                        prepare,
+                        steps,
                         has_geometry: false,
                     }
                 })
                 .collect::<Vec<_>>();
-            // A fresh geometry buffer is zero (wgpu clears new buffers): no blocking until
-            // `upload` gives one.
+            // A fresh geometry buffer is zero (wgpu clears new buffers and textures, so the
+            // light and sum textures' padding and the zero texture are zero and stay so: no
+            // pass writes them).
+            let step = |occlude: bool, kind: u32| {
+                d.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                    label: Some("lpv propagate"),
+                    layout: Some(&sl),
+                    module: &step_module,
+                    entry_point: Some("propagate"),
+                    compilation_options: wgpu::PipelineCompilationOptions {
+                        constants: &[("OCCLUDE", occlude as u32 as f64), ("KIND", kind as f64)],
+                        ..Default::default()
+                    },
+                    cache: None,
+                })
+            };
             LpvPropagationPass {
                 cascades,
-                pipeline,
-                transmit_pipeline,
+                steps: [false, true].map(|o| [0, 1, 2, 3].map(|k| step(o, k))),
+                seed_pipeline: compute_pipeline(d, "lpv seed", &pl, &prepare_module, "seed"),
+                seed_odd_pipeline: compute_pipeline(
+                    d,
+                    "lpv seed (odd N)",
+                    &pl,
+                    &prepare_module,
+                    "seed_odd",
+                ),
+                geometry_pipeline: compute_pipeline(
+                    d,
+                    "lpv geometry texture",
+                    &pl,
+                    &prepare_module,
+                    "geometry_texture",
+                ),
             }
         })
     }
@@ -359,63 +497,69 @@ impl LpvPropagationPass {
         options
             .validate()
             .map_err(|e| GpuError::Unsupported(e.to_string()))?;
-        for c in &self.cascades {
-            let params = |occlusion: bool| Params {
+        for (k, c) in self.cascades.iter().enumerate() {
+            let params = Params {
                 n: c.n,
                 clamp: options.clamp as u32,
-                occlusion: occlusion as u32,
+                seed_acc: (!on(k) || options.iterations == 0) as u32,
                 _pad: 0,
             };
             ctx.queue
-                .write_buffer(&c.params_first, 0, bytemuck::bytes_of(&params(false)));
-            let occ = options.occlusion && c.has_geometry;
-            ctx.queue
-                .write_buffer(&c.params_rest, 0, bytemuck::bytes_of(&params(occ)));
-            let bytes = c.injected.size();
-            enc.copy_buffer_to_buffer(&c.injected, 0, &c.ping, 0, bytes);
-            enc.copy_buffer_to_buffer(&c.injected, 0, &c.acc, 0, bytes);
-        }
-        if options.iterations == 0 || !(0..self.cascades.len()).any(on) {
-            return Ok(());
+                .write_buffer(&c.params, 0, bytemuck::bytes_of(&params));
         }
         let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some("lpv propagate"),
             timestamp_writes: None,
         });
-        // The face transmittances, once per propagation, for the cascades whose later steps
-        // are occluded (they read them from the second step on).
-        if options.occlusion && options.iterations > 1 {
-            pass.set_pipeline(&self.transmit_pipeline);
-            for (k, c) in self.cascades.iter().enumerate() {
-                if on(k) && c.has_geometry {
-                    pass.set_bind_group(0, &c.from_pong, &[]);
-                    let g = c.n.div_ceil(GROUP);
-                    pass.dispatch_workgroups(g, g, c.n);
-                }
+        let dispatch = |pass: &mut wgpu::ComputePass, n: u32| {
+            let g = n.div_ceil(GROUP);
+            pass.dispatch_workgroups(g, g, n);
+        };
+        // Every cascade's injected volume into its first step's texture and its accumulator
+        // (the result of a cascade that does not propagate).
+        for c in &self.cascades {
+            let n3 = c.n.pow(3);
+            let (pipeline, invocations) = if c.n % 2 == 0 {
+                (&self.seed_pipeline, n3 / 4)
+            } else {
+                (&self.seed_odd_pipeline, n3)
+            };
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, &c.prepare, &[]);
+            pass.dispatch_workgroups(invocations.div_ceil(64), 1, 1);
+        }
+        let occluded = |k: usize| {
+            on(k) && options.occlusion && self.cascades[k].has_geometry && options.iterations > 1
+        };
+        // The geometry volumes into their textures, for the cascades whose later steps are
+        // occluded.
+        pass.set_pipeline(&self.geometry_pipeline);
+        for (k, c) in self.cascades.iter().enumerate() {
+            if occluded(k) {
+                pass.set_bind_group(0, &c.prepare, &[]);
+                dispatch(&mut pass, c.n + 1);
             }
         }
-        pass.set_pipeline(&self.pipeline);
         // Each dispatch is its own synchronisation scope: step i + 1 sees step i's writes.
-        for it in 0..options.iterations {
+        for i in 1..=options.iterations {
+            let (kind, from, sum) = step_variant(i, options.iterations);
             for (k, c) in self.cascades.iter().enumerate() {
                 if !on(k) {
                     continue;
                 }
-                let group = match it {
-                    0 => &c.first,
-                    i if i % 2 == 1 => &c.from_pong,
-                    _ => &c.from_ping,
-                };
-                pass.set_bind_group(0, group, &[]);
-                let g = c.n.div_ceil(GROUP);
-                pass.dispatch_workgroups(g, g, c.n);
+                let occlude = i > 1 && occluded(k);
+                pass.set_pipeline(&self.steps[occlude as usize][kind]);
+                pass.set_bind_group(0, &c.steps[from][sum], &[]);
+                dispatch(&mut pass, c.n);
             }
         }
         Ok(())
     }
 
-    /// The accumulator of cascade `cascade` (`12·N³` f32 in the specification's layout,
-    /// `STORAGE | COPY_SRC | COPY_DST`), for the passes that read the indirect light.
+    /// The accumulator of cascade `cascade`, packed: `12·N³` f32 as one `vec4` per cell and
+    /// colour, colour `c` of cell `(z·N + y)·N + x` at `vec4` `3·cell + c` (the lookup's
+    /// layout; [`Self::read_accumulated`] returns the specification's), `STORAGE | COPY_SRC |
+    /// COPY_DST`, for the passes that read the indirect light.
     pub fn accumulator(&self, cascade: usize) -> Option<&wgpu::Buffer> {
         self.cascades.get(cascade).map(|c| &c.acc)
     }
@@ -503,21 +647,57 @@ impl LpvPropagationPass {
             .iter()
             .map(|c| {
                 let bytes = ctx.read_buffer(&c.acc, c.acc.size())?;
+                let packed: &[f32] = bytemuck::cast_slice(&bytes);
+                let n3 = (c.n as usize).pow(3);
                 let mut v = ShVolume::new(c.n);
-                v.as_mut_slice()
-                    .copy_from_slice(bytemuck::cast_slice::<u8, f32>(&bytes));
+                // Packed `(cell, colour, coefficient)` to planar `(colour, coefficient, cell)`.
+                for (plane, dst) in v.as_mut_slice().chunks_exact_mut(n3).enumerate() {
+                    for (cell, d) in dst.iter_mut().enumerate() {
+                        *d = packed[12 * cell + plane];
+                    }
+                }
                 Ok(v)
             })
             .collect()
     }
 
-    /// Fills every cascade's accumulator and ping-pong buffers with `value` (a sentinel such
-    /// as NaN, so that a cell the pass fails to write shows in a test).
+    /// Fills every cascade's accumulator and the interior of its light and sum textures with
+    /// `value` (a sentinel such as NaN, so that a cell the pass fails to write shows in a
+    /// test; the light textures' zero padding is kept).
     pub fn fill(&self, ctx: &GpuContext, value: f32) {
         for c in &self.cascades {
             let words = vec![value; (c.acc.size() / 4) as usize];
-            for b in [&c.acc, &c.ping, &c.pong] {
-                ctx.queue.write_buffer(b, 0, bytemuck::cast_slice(&words));
+            ctx.queue
+                .write_buffer(&c.acc, 0, bytemuck::cast_slice(&words));
+            let n = c.n;
+            // One colour slab: N³ texels of 4 f32, the first `12·N³ / 3` words.
+            let slab = &words[..(4 * n.pow(3)) as usize];
+            for colour in 0..3 {
+                let write = |t: &wgpu::Texture, origin: wgpu::Origin3d| {
+                    ctx.queue.write_texture(
+                        wgpu::TexelCopyTextureInfo {
+                            texture: t,
+                            mip_level: 0,
+                            origin,
+                            aspect: wgpu::TextureAspect::All,
+                        },
+                        bytemuck::cast_slice(slab),
+                        wgpu::TexelCopyBufferLayout {
+                            offset: 0,
+                            bytes_per_row: Some(16 * n),
+                            rows_per_image: Some(n),
+                        },
+                        wgpu::Extent3d {
+                            width: n,
+                            height: n,
+                            depth_or_array_layers: n,
+                        },
+                    )
+                };
+                for t in c.light.iter().chain(&c.sums) {
+                    let z = 1 + colour * (n + 2);
+                    write(t, wgpu::Origin3d { x: 1, y: 1, z });
+                }
             }
         }
     }
