@@ -152,13 +152,48 @@ pub struct VisualState {
     pub balance: Mat3f,
 }
 
+/// What the adaptation model meters ([`VisualSystem::set_metering`]); the
+/// default is the frame as prepared (white balanced and scaled) with the
+/// rods' stimulus from the photopic one.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Metering {
+    /// Meter the frame as given (before white balance and scale), the
+    /// world's default order (`balance-then-tonemap`: adaptation meters the
+    /// frame as rendered, only the operator sees the balanced frame); the
+    /// operator still reads the statistics of the prepared frame. Costs one
+    /// more statistics pass and wait.
+    pub as_rendered: bool,
+    /// The rods' stimulus is the metered frame's scotopic adapting
+    /// luminance (`eyelight_tonemap::pipeline::scotopic_means`, the
+    /// world's rule), not the photopic one times the D65 scotopic ratio
+    /// (`Stimulus::from_frame_stats`); one more pass and wait when the
+    /// operator does not read it anyway.
+    pub scotopic: bool,
+}
+
+/// What the adaptation model met this frame ([`VisualSystem::metered`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Metered {
+    /// Statistics of the metered frame (cd/m²; [`Metering`]).
+    pub stats: GpuLuminanceStats,
+    /// Its scotopic log-average and adapting luminance (scotopic cd/m²),
+    /// when measured.
+    pub scotopic: Option<(f64, f64)>,
+    /// The frame's white-balance estimate (`None` without white balance).
+    pub estimate: Option<Estimate>,
+    /// The stimulus the adaptation model steps to.
+    pub stimulus: Stimulus,
+}
+
 /// What [`VisualSystem::measure`] leaves for the next steps of the frame.
 struct Measured {
+    /// What adaptation meters.
+    metered: Metered,
+    /// The statistics of the prepared frame, which the operator reads.
     stats: GpuLuminanceStats,
     /// The scotopic log-average and adapting luminance, for an operator
     /// that reads rods.
     scotopic: Option<(f64, f64)>,
-    estimate: Option<Estimate>,
     white: Option<Xy>,
     balance: Mat3f,
     /// The frame's tick for the adaptation model (a cut snaps it).
@@ -201,6 +236,10 @@ pub struct VisualSystem {
     observer: Observer,
     /// [`VisualSystem::cut`] was called: the next frame is a cut.
     cut: bool,
+    metering: Metering,
+    /// The exclusion mask of the white-balance estimate (one bit per
+    /// pixel, `None`: none) and the masked copy of the input it reads.
+    mask: Option<MaskPass>,
     measured: Option<Measured>,
     state: Option<VisualState>,
 }
@@ -418,6 +457,8 @@ impl VisualSystem {
             present,
             observer,
             cut: false,
+            metering: Metering::default(),
+            mask: None,
             measured: None,
             state: None,
         })
@@ -506,6 +547,67 @@ impl VisualSystem {
         &self.observer
     }
 
+    /// The temporal state, to set (a host's snapshot restore:
+    /// `Observer::set_state`).
+    pub fn observer_mut(&mut self) -> &mut Observer {
+        &mut self.observer
+    }
+
+    /// What adaptation meters from the next frame on ([`Metering`]).
+    pub fn set_metering(&mut self, metering: Metering) {
+        self.metering = metering;
+    }
+
+    /// What adaptation met in the frame being made (after
+    /// [`VisualSystem::measure`], until [`VisualSystem::present`]).
+    pub fn metered(&self) -> Option<&Metered> {
+        self.measured.as_ref().map(|m| &m.metered)
+    }
+
+    /// The pixels the next white-balance estimates leave out (`true`: left
+    /// out, one per pixel, row-major: e.g. a renderer's emitter mask), as
+    /// `eyelight_whitebalance::ImageView::with_exclusion` does on the CPU;
+    /// `None`: none. The estimate reads a copy of the input with NaN at
+    /// those pixels (the estimators' own rule for an unusable pixel, so
+    /// `used` and `total` count as on the CPU); the operator reads the
+    /// input. Uploads one bit per pixel.
+    pub fn set_exclusion(&mut self, mask: Option<&[bool]>) -> Result<(), GpuError> {
+        let n = (self.width * self.height) as usize;
+        let Some(mask) = mask else {
+            if let Some(m) = &mut self.mask {
+                m.on = false;
+            }
+            return Ok(());
+        };
+        if mask.len() != n {
+            return Err(unsupported(format!(
+                "an exclusion mask of {} entries for a {}×{} visual system",
+                mask.len(),
+                self.width,
+                self.height
+            )));
+        }
+        if self.mask.is_none() {
+            self.mask = Some(MaskPass::new(
+                &self.gpu,
+                &mut self.wb,
+                &self.input,
+                &self.size,
+                n as u32,
+            )?);
+        }
+        let m = self.mask.as_mut().expect("just made");
+        let mut words = vec![0u32; n.div_ceil(32)];
+        for (i, _) in mask.iter().enumerate().filter(|(_, &b)| b) {
+            words[i / 32] |= 1 << (i % 32);
+        }
+        self.gpu
+            .queue
+            .write_buffer(&m.bits, 0, bytemuck::cast_slice(&words));
+        m.on = true;
+        Ok(())
+    }
+
     /// The state of the last frame (`None` before the first).
     pub fn state(&self) -> Option<&VisualState> {
         self.state.as_ref()
@@ -535,7 +637,6 @@ impl VisualSystem {
             dt,
             cut: std::mem::take(&mut self.cut),
         };
-        let delta = self.settings.pipeline.delta;
         if let Some(group) = &self.source {
             let mut enc = self
                 .gpu
@@ -560,9 +661,16 @@ impl VisualSystem {
                     clip: wb.clip,
                     downsample: wb.downsample,
                 };
+                let group = match &self.mask {
+                    Some(m) if m.on => {
+                        m.encode(&self.gpu, n);
+                        &m.wb_group
+                    }
+                    _ => &self.wb_group,
+                };
                 let e = self
                     .wb
-                    .estimate(&self.gpu, &self.wb_group, size, &wb.estimator, &opts)?;
+                    .estimate(&self.gpu, group, size, &wb.estimator, &opts)?;
                 let target_xyz = wb
                     .target
                     .xyz()
@@ -587,33 +695,40 @@ impl VisualSystem {
         };
         let o = self.settings.pipeline;
         let k = (o.scale * o.exposure.exp2()) as f32;
-        let mut enc = self
-            .gpu
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
-        self.tonemap.encode_prepare(
-            &self.gpu,
-            &mut enc,
-            &self.prepare_group,
-            n,
-            Some(&correction.matrix_f32),
-            k,
-        )?;
-        self.stats.encode(&self.gpu, &mut enc, n, delta)?;
-        self.gpu.queue.submit([enc.finish()]);
-        let stats = self.stats.read(&self.gpu, n, delta)?;
-        let scotopic = if self.operator.needs_scotopic() {
-            Some(
-                self.wb
-                    .scotopic_means(&self.gpu, &self.wb_work_group, n, delta)?,
-            )
+        let adapts = self.settings.adaptation.is_some();
+        let metering = self.metering;
+        let rendered = if metering.as_rendered {
+            // The frame as given: no balance, no scale.
+            let (stats, scotopic) = self.prepare_and_measure(n, None, 1.0, adapts && metering.scotopic)?;
+            Some((stats, scotopic))
         } else {
             None
         };
-        self.measured = Some(Measured {
-            stats,
-            scotopic,
+        let operator_scotopic = self.operator.needs_scotopic();
+        let want_scotopic =
+            operator_scotopic || (rendered.is_none() && adapts && metering.scotopic);
+        let (stats, scotopic) = self.prepare_and_measure(
+            n,
+            Some(&correction.matrix_f32),
+            k,
+            want_scotopic,
+        )?;
+        let (met_stats, met_scotopic) = rendered.unwrap_or_else(|| (stats.clone(), scotopic));
+        let mut fs = frame_stats(&met_stats);
+        if metering.scotopic {
+            fs.scotopic_log_average = met_scotopic.map(|s| s.0);
+            fs.scotopic_adapting = met_scotopic.map(|s| s.1);
+        }
+        let metered = Metered {
+            stats: met_stats,
+            scotopic: met_scotopic,
             estimate,
+            stimulus: Stimulus::from_frame_stats(&fs),
+        };
+        self.measured = Some(Measured {
+            metered,
+            stats,
+            scotopic: scotopic.filter(|_| operator_scotopic),
             white,
             balance: correction.matrix_f32,
             tick,
@@ -629,13 +744,15 @@ impl VisualSystem {
             .measured
             .as_mut()
             .ok_or_else(|| unsupported("adapt before measure in a frame".into()))?;
-        let mut fs = frame_stats(&m.stats);
-        fs.scotopic_log_average = m.scotopic.map(|s| s.0);
-        fs.scotopic_adapting = m.scotopic.map(|s| s.1);
         let tick = Tick { dt, ..m.tick };
-        let stim = Stimulus::from_frame_stats(&fs);
+        let stim = m.metered.stimulus;
         m.adaptation = Some(match self.observer.adapt(&stim, tick) {
-            None => (static_adaptation(&fs), None),
+            None => {
+                let mut fs = frame_stats(&m.stats);
+                fs.scotopic_log_average = m.scotopic.map(|s| s.0);
+                fs.scotopic_adapting = m.scotopic.map(|s| s.1);
+                (static_adaptation(&fs), None)
+            }
             Some(a) => (a.adaptation(), Some(a.readout())),
         });
         Ok(())
@@ -729,7 +846,7 @@ impl VisualSystem {
             stats: m.stats,
             adaptation,
             readout,
-            estimate: m.estimate,
+            estimate: m.metered.estimate,
             white: m.white,
             balance: m.balance,
         });
@@ -748,6 +865,114 @@ impl VisualSystem {
                 [f(0), f(4), f(8)]
             })
             .collect())
+    }
+}
+
+impl VisualSystem {
+    /// The prepare pass (balance by `balance`, scale by `k`) into the
+    /// statistics' input, the statistics of it, and with `scotopic` its
+    /// scotopic means; waits for the device (twice with `scotopic`).
+    fn prepare_and_measure(
+        &mut self,
+        n: u32,
+        balance: Option<&Mat3f>,
+        k: f32,
+        scotopic: bool,
+    ) -> Result<(GpuLuminanceStats, Option<(f64, f64)>), GpuError> {
+        let delta = self.settings.pipeline.delta;
+        let mut enc = self
+            .gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
+        self.tonemap
+            .encode_prepare(&self.gpu, &mut enc, &self.prepare_group, n, balance, k)?;
+        self.stats.encode(&self.gpu, &mut enc, n, delta)?;
+        self.gpu.queue.submit([enc.finish()]);
+        let stats = self.stats.read(&self.gpu, n, delta)?;
+        let scotopic = if scotopic {
+            Some(
+                self.wb
+                    .scotopic_means(&self.gpu, &self.wb_work_group, n, delta)?,
+            )
+        } else {
+            None
+        };
+        Ok((stats, scotopic))
+    }
+}
+
+/// The shader that writes the white-balance estimate's masked input.
+pub const MASK_SHADER: &str = include_str!("mask.wgsl");
+
+/// The masked copy of the input for the white-balance estimate
+/// ([`VisualSystem::set_exclusion`]).
+struct MaskPass {
+    on: bool,
+    bits: wgpu::Buffer,
+    group: wgpu::BindGroup,
+    pipeline: wgpu::ComputePipeline,
+    /// The white-balance pass bound to the masked copy.
+    wb_group: wgpu::BindGroup,
+}
+
+impl MaskPass {
+    fn new(
+        gpu: &GpuContext,
+        wb: &mut WhiteBalancePass,
+        input: &wgpu::Buffer,
+        size: &wgpu::Buffer,
+        pixels: u32,
+    ) -> Result<MaskPass, GpuError> {
+        let d = &gpu.device;
+        let (bits, masked, group, pipeline) = gpu.checked(|| {
+            use wgpu::BufferUsages as U;
+            let bits = new_buffer(
+                d,
+                "visual exclusion mask",
+                pixels.div_ceil(32) as u64 * 4,
+                U::STORAGE | U::COPY_DST,
+            );
+            let masked = new_buffer(d, "visual masked input", pixels as u64 * 12, U::STORAGE);
+            let layout = super::layout(d, "mask", &[Slot::Uniform, Slot::Read, Slot::Read, Slot::Write]);
+            let pl = d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("mask"),
+                bind_group_layouts: &[Some(&layout)],
+                immediate_size: 0,
+            });
+            let module = d.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some("mask.wgsl"),
+                source: wgpu::ShaderSource::Wgsl(MASK_SHADER.into()),
+            });
+            let pipeline = super::compute_pipeline(d, &pl, &module, "mask");
+            let group = super::bind_buffers(d, &layout, "mask", &[size, input, &bits, &masked]);
+            (bits, masked, group, pipeline)
+        })?;
+        let wb_group = wb.bind(gpu, &masked);
+        Ok(MaskPass {
+            on: false,
+            bits,
+            group,
+            pipeline,
+            wb_group,
+        })
+    }
+
+    /// Writes the masked copy of the input (`n` pixels).
+    fn encode(&self, gpu: &GpuContext, n: u32) {
+        let mut enc = gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
+        {
+            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("mask"),
+                timestamp_writes: None,
+            });
+            pass.set_bind_group(0, &self.group, &[]);
+            pass.set_pipeline(&self.pipeline);
+            let (x, y) = crate::tonemap::grid(n);
+            pass.dispatch_workgroups(x, y, 1);
+        }
+        gpu.queue.submit([enc.finish()]);
     }
 }
 

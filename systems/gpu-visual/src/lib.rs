@@ -41,7 +41,9 @@ pub use balance::StillBalance;
 pub use eyelight_adapt::ModelKind;
 /// The white-balance estimators and targets a host picks from.
 pub use eyelight_whitebalance::{Estimator, Target};
-pub use host::{map_image, VisualSettings, VisualState, VisualSystem, WhiteBalanceSettings};
+pub use host::{
+    map_image, Metered, Metering, VisualSettings, VisualState, VisualSystem, WhiteBalanceSettings,
+};
 pub use local::{LocalPass, LOCAL_OPERATORS};
 pub use tonemap::{DisplayEncoding, GpuOperator, ToneMapPass, GPU_OPERATORS};
 pub use whitebalance::WhiteBalancePass;
@@ -132,6 +134,7 @@ pub const SHADERS: &[(&str, &str)] = &[
     ("local/gaussian.wgsl", local::gaussian::SHADER),
     ("local/ledda.wgsl", local::ledda::SHADER),
     ("local/reinhard_local.wgsl", local::reinhard_local::SHADER),
+    ("mask.wgsl", host::MASK_SHADER),
     ("prepare.wgsl", tonemap::PREPARE_SHADER),
     ("present.wgsl", host::PRESENT_SHADER),
     ("tonemap.wgsl", tonemap::SHADER),

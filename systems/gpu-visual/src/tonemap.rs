@@ -61,6 +61,7 @@ use eyelight_tonemap::curves::{
 use eyelight_tonemap::mesopic::{MesopicFrame, SCOTOPIC_PER_PHOTOPIC_MAX};
 use eyelight_tonemap::naka_rushton::NakaRushtonCurve;
 use eyelight_tonemap::pattanaik::PattanaikCurve;
+use eyelight_tonemap::photographic::Photographic;
 use eyelight_tonemap::{
     FrameContext, Gamut, Mesopic, NakaRushton, OperatorParams, Pattanaik, Reinhard,
 };
@@ -97,6 +98,7 @@ pub const GPU_OPERATORS: &[&str] = &[
     "aces",
     "agx",
     "pbr-neutral",
+    "photographic",
     "reinhard-local",
     "durand",
     "ledda",
@@ -112,6 +114,7 @@ enum Kind {
     Aces(AcesFit),
     Agx,
     PbrNeutral,
+    Photographic,
     /// A local operator: its display luminance (and cone share) comes from
     /// its own passes; mode 10 restores colour, mode 11 the receptor colour.
     Local {
@@ -152,6 +155,7 @@ impl GpuOperator {
             "aces" => Kind::Aces(params.aces.fit),
             "agx" => Kind::Agx,
             "pbr-neutral" => Kind::PbrNeutral,
+            "photographic" => Kind::Photographic,
             "reinhard-local" | "durand" => Kind::Local { receptor: false },
             "ledda" => Kind::Local { receptor: true },
             other => {
@@ -180,11 +184,14 @@ impl GpuOperator {
     }
 
     /// Whether the operator reads the scotopic log-average (mesopic,
-    /// pattanaik, ledda).
+    /// pattanaik, ledda, photographic: `ToneMapper::needs_scotopic`).
     pub fn needs_scotopic(&self) -> bool {
         matches!(
             self.kind,
-            Kind::Mesopic | Kind::Pattanaik | Kind::Local { receptor: true }
+            Kind::Mesopic
+                | Kind::Pattanaik
+                | Kind::Photographic
+                | Kind::Local { receptor: true }
         )
     }
 
@@ -687,6 +694,25 @@ impl ToneMapPass {
             Kind::PbrNeutral => {
                 p.mode = 5;
                 p.k = exposure(op.params.pbr_neutral.key, ctx) as f32;
+            }
+            Kind::Photographic => {
+                // The CPU's per-frame constants, rounded to f32 as its map does.
+                let f = Photographic::new(op.params.photographic.clone()).frame(ctx);
+                p.mode = 12;
+                p.c0 = [
+                    f.cone_scale as f32,
+                    f.rod_scale as f32,
+                    f.inv_white2 as f32,
+                    f.mes as f32,
+                ];
+                p.c1 = [
+                    f.tint[0] as f32,
+                    f.tint[1] as f32,
+                    f.tint[2] as f32,
+                    (1.0 - f.mes) as f32,
+                ];
+                let ws = eyelight_color::luminance::REC709_SCOTOPIC;
+                p.c3 = [ws[0] as f32, ws[1] as f32, ws[2] as f32, 0.0];
             }
             Kind::Local { receptor } => {
                 p.mode = if receptor { 11 } else { 10 };

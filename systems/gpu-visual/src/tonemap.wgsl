@@ -12,6 +12,9 @@
 //   10 reinhard-local, durand: L_d from the operator's own passes
 //     (`local`, local/*.wgsl), then the colour as for 6;
 //   11 ledda: L_d and the cone share from its passes, the receptor colour;
+//   12 photographic: Reinhard's curve on the cone and rod scales of the
+//     adaptation state, mesopic blend, rods achromatic (eyelight_tonemap::
+//     photographic, the CPU's f32 expressions);
 //   1 Hable, 2 ACES (Hill), 3 ACES (Narkowicz), 4 AgX, 5 PBR Neutral: the
 //     published RGB curves with the constants the CPU computed this frame
 //     (eyelight_tonemap::curves::map_rgb's hard-input rules);
@@ -157,6 +160,59 @@ fn mesopic_op(c: vec3<f32>) -> vec3<f32> {
         return vec3<f32>(unit(ld));
     }
     // The CPU's map_pixels clamps every channel to [0, 1], any gamut rule.
+    let o = into_gamut(mixed, ld);
+    return vec3<f32>(unit(o.x), unit(o.y), unit(o.z));
+}
+
+// Reinhard's curve x (1 + x / x_w^2) / (1 + x) in [0, 1]: 0 for NaN, 1 for
+// x >= 1e18 (eyelight_tonemap::photographic::curve).
+fn photographic_curve(x: f32, iw2: f32) -> f32 {
+    if (!(x == x)) {
+        return 0.0;
+    }
+    if (x >= 1e18) {
+        return 1.0;
+    }
+    return clamp(x * (1.0 + x * iw2) / (1.0 + x), 0.0, 1.0);
+}
+
+// c0 = (a / L_a,c, a / L_a,r, 1 / x_w^2, mes), c1 = (rod tint, 1 - mes),
+// c3 = scotopic weights.
+fn photographic_op(c: vec3<f32>) -> vec3<f32> {
+    let w = mp.weights;
+    let y = w.x * c.x + w.y * c.y + w.z * c.z;
+    if (!normal_positive(y)) {
+        return vec3<f32>(0.0);
+    }
+    let ws = mp.c3;
+    let vs = max(ws.x * c.x + ws.y * c.y + ws.z * c.z, 0.0);
+    let mes = mp.c0.w;
+    let rod_w = mp.c1.w;
+    let iw2 = mp.c0.z;
+    let fc = photographic_curve(mp.c0.x * y, iw2);
+    var fr = 0.0;
+    if (rod_w > 0.0) {
+        fr = photographic_curve(mp.c0.y * vs, iw2);
+    }
+    let ld = min(mes * fc + rod_w * fr, 1.0);
+    if (!(ld > 0.0)) {
+        return vec3<f32>(0.0);
+    }
+    // The cone colour, restore_color(c, Y, fc) without a gamut rule.
+    var cc = vec3<f32>(0.0);
+    if (mes > 0.0 && fc > 0.0) {
+        let inv = 1.0 / y;
+        if (mp.saturation == 1.0) {
+            cc = vec3<f32>(fc * c.x * inv, fc * c.y * inv, fc * c.z * inv);
+        } else {
+            let s = mp.saturation;
+            cc = fc * vec3<f32>(spow(c.x * inv, s), spow(c.y * inv, s), spow(c.z * inv, s));
+        }
+    }
+    let mixed = mes * cc + (fr * rod_w) * mp.c1.xyz;
+    if (!(finite(mixed.x) && finite(mixed.y) && finite(mixed.z))) {
+        return vec3<f32>(unit(ld));
+    }
     let o = into_gamut(mixed, ld);
     return vec3<f32>(unit(o.x), unit(o.y), unit(o.z));
 }
@@ -466,6 +522,8 @@ fn map(@builtin(global_invocation_id) gid: vec3<u32>,
         o = mesopic_op(c);
     } else if (mp.mode == 9u) {
         o = pattanaik_op(c);
+    } else if (mp.mode == 12u) {
+        o = photographic_op(c);
     } else if (mp.mode == 0u || mp.mode >= 6u) {
         o = luminance_op(c, i);
     } else {
