@@ -455,16 +455,11 @@ fn gpu_gives_the_cpu_display_values_for_every_operator() {
         let tol = if local { 1e-3 } else { 1e-4 };
         assert!(worst <= tol, "{case:?}: max abs display difference {worst}");
     }
-    // Every operator runs on the GPU, except the walkthrough's display
-    // model `photographic`, which the world's eye runs on the CPU (its GPU
-    // port is still to do): nothing else is left to refuse by name.
+    // Every operator runs on the GPU (the walkthrough's display model
+    // `photographic` included): nothing is left to refuse by name.
     let mut all = eyelight_gpu_visual::GPU_OPERATORS.to_vec();
     all.sort_unstable();
-    let mut cpu: Vec<&str> = eyelight_tonemap::OPERATORS
-        .iter()
-        .copied()
-        .filter(|&o| o != "photographic")
-        .collect();
+    let mut cpu: Vec<&str> = eyelight_tonemap::OPERATORS.to_vec();
     cpu.sort_unstable();
     assert_eq!(all, cpu);
 }

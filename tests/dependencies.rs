@@ -252,6 +252,7 @@ const GRAPH: &[Crate] = &[
             "eyelight-observer",
             "eyelight-scene",
             "eyelight-gpu",
+            "eyelight-gpu-visual",
             "eyelight-lpv",
             "eyelight-reference",
             "anyhow",

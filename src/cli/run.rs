@@ -1,7 +1,10 @@
 //! `eyelight run [SCENARIO] [--out DIR] [--ticks N] [--every K] [--size WxH]
-//! [--renderer gpu|flat] [--snapshot-at N] [--resume SNAPSHOT]`: a scripted
-//! walkthrough through the world (`crate::world`), rendered on the GPU (or
-//! by the flat test renderer) and seen by the adapting eye.
+//! [--renderer gpu|flat] [--visual cpu|gpu] [--snapshot-at N] [--resume SNAPSHOT]`:
+//! a scripted walkthrough through the world (`crate::world`), rendered on
+//! the GPU (or by the flat test renderer) and seen by the adapting eye,
+//! whose visual system runs on the GPU renderer's device (`--visual gpu`,
+//! the default there when the scenario's stages run on the GPU) or on the
+//! CPU from the frame read back (`--visual cpu`, the specification).
 //!
 //! Writes, every file atomically, into DIR (default `out/run`; on resume
 //! the snapshot's folder):
@@ -104,6 +107,17 @@ pub enum RendererKind {
     Flat,
 }
 
+/// Where the eye's visual system runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum VisualKind {
+    /// On the CPU from the frame read back: the specification.
+    Cpu,
+    /// On the GPU renderer's device from its frame buffer
+    /// (`eyelight-gpu-visual`, the same observer): only the display frame
+    /// and a few numbers come back, the HDR frame only when written.
+    Gpu,
+}
+
 #[derive(Debug, Args)]
 #[command(
     after_help = "stats.csv holds only deterministic columns (the same bytes on every run of \
@@ -132,6 +146,11 @@ pub struct RunArgs {
     /// The renderer [default: gpu].
     #[arg(long, value_enum, conflicts_with = "resume")]
     pub renderer: Option<RendererKind>,
+    /// Where the visual system (metering, adaptation and white-balance
+    /// steps, tone mapping) runs [default: gpu with the GPU renderer when
+    /// the scenario's stages run there, else cpu].
+    #[arg(long, value_enum, conflicts_with = "resume")]
+    pub visual: Option<VisualKind>,
     /// After tick N, write snapshot_NNNNN.eyesnap (the world, the settings
     /// and the outputs so far) into the output directory; the run goes on.
     #[arg(long, value_name = "N")]
@@ -154,6 +173,7 @@ struct Plan {
     width: u32,
     height: u32,
     renderer: RendererKind,
+    visual: VisualKind,
 }
 
 impl Plan {
@@ -168,6 +188,10 @@ impl Plan {
             .u8(match self.renderer {
                 RendererKind::Gpu => 0,
                 RendererKind::Flat => 1,
+            })
+            .u8(match self.visual {
+                VisualKind::Cpu => 0,
+                VisualKind::Gpu => 1,
             });
     }
 
@@ -187,6 +211,11 @@ impl Plan {
             1 => RendererKind::Flat,
             r => bail!("its renderer is {r}"),
         };
+        let visual = match d.u8("visual system")? {
+            0 => VisualKind::Cpu,
+            1 => VisualKind::Gpu,
+            v => bail!("its visual system is {v}"),
+        };
         if every == 0 || ticks == 0 {
             bail!("its plan has --every {every}, {ticks} ticks");
         }
@@ -199,6 +228,7 @@ impl Plan {
             width,
             height,
             renderer,
+            visual,
         })
     }
 }
@@ -340,11 +370,14 @@ fn snapshot_payload(plan: &Plan, walk: &mut Walkthrough, outputs: &Outputs) -> V
 }
 
 /// A fresh run's plan from the command line.
+/// `gpu_unsupported`: why the scenario's visual stages cannot run on the
+/// GPU (`None`: they can; `crate::world::visual::Eye::gpu_unsupported`).
 fn fresh_plan(
     args: &RunArgs,
     scenario_file: &Path,
     scenario_ticks: u64,
     resolution: eyelight_scene::scenario::Resolution,
+    gpu_unsupported: Option<String>,
 ) -> anyhow::Result<Plan> {
     let every = args.every.unwrap_or(30);
     if every == 0 {
@@ -361,6 +394,19 @@ fn fresh_plan(
     };
     // The scenario's resolution unless --size replaces it.
     let (width, height) = args.size.unwrap_or((resolution.width, resolution.height));
+    let renderer = args.renderer.unwrap_or(RendererKind::Gpu);
+    let visual = match (args.visual, renderer, gpu_unsupported) {
+        (Some(VisualKind::Gpu), RendererKind::Flat, _) => {
+            bail!("--visual gpu needs the GPU renderer (--renderer gpu)")
+        }
+        (Some(VisualKind::Gpu), _, Some(why)) => bail!(
+            "--visual gpu: {}: {why}",
+            scenario_file.display()
+        ),
+        (Some(v), ..) => v,
+        (None, RendererKind::Gpu, None) => VisualKind::Gpu,
+        (None, ..) => VisualKind::Cpu,
+    };
     Ok(Plan {
         scenario: scenario_file.to_path_buf(),
         scenario_digest: 0,
@@ -369,7 +415,8 @@ fn fresh_plan(
         every,
         width,
         height,
-        renderer: args.renderer.unwrap_or(RendererKind::Gpu),
+        renderer,
+        visual,
     })
 }
 
@@ -438,7 +485,13 @@ pub fn run(args: &RunArgs) -> anyhow::Result<ExitCode> {
         None => Plan {
             scenario_digest,
             scene_digest,
-            ..fresh_plan(args, &scenario_file, scenario.ticks(), scenario.resolution)?
+            ..fresh_plan(
+                args,
+                &scenario_file,
+                scenario.ticks(),
+                scenario.resolution,
+                world::gpu_unsupported(&scenario)?,
+            )?
         },
     };
     // A snapshot names its scenario for a later run from anywhere.
@@ -501,7 +554,12 @@ pub fn run(args: &RunArgs) -> anyhow::Result<ExitCode> {
     };
     let step_ns = scenario.clock().step_ns;
     let report_scenario = scenario.clone();
-    let mut walk = Walkthrough::new(scenario, scene, renderer)?;
+    let path = match plan.visual {
+        VisualKind::Cpu => visual::VisualPath::Cpu,
+        VisualKind::Gpu => visual::VisualPath::Gpu,
+    };
+    let mut walk = Walkthrough::with_visual(scenario, scene, renderer, path)
+        .with_context(|| format!("{}: the visual system", scenario_file.display()))?;
     let mut outputs = Outputs {
         stats: String::new(),
         timings: String::new(),
@@ -562,7 +620,10 @@ pub fn run(args: &RunArgs) -> anyhow::Result<ExitCode> {
     );
     bar.set_position(first);
     let mut warned_vpls = false;
-    for _ in first..ticks {
+    for tick in first..ticks {
+        // The HDR frame comes back to the CPU only for a tick that writes it
+        // (the CPU visual system reads every frame).
+        walk.set_read_back(tick.is_multiple_of(plan.every) || tick + 1 == ticks);
         let r = walk.step()?;
         bar.inc(1);
         let m = &r.measurement;
@@ -592,11 +653,13 @@ pub fn run(args: &RunArgs) -> anyhow::Result<ExitCode> {
             skipped.join(";")
         };
         let d = walk.displayed();
-        let x = visual::extremes(
-            &d.pixels,
-            walk.rendered().map_or(&[][..], |f| &f.pixels[..]),
-            r.eye.threshold,
-        );
+        let x = walk.eye().extremes().unwrap_or_else(|| {
+            visual::extremes(
+                &d.pixels,
+                walk.rendered().map_or(&[][..], |f| &f.pixels[..]),
+                r.eye.threshold,
+            )
+        });
         let _ = writeln!(
             outputs.stats,
             "{},{},{},{:.9e},{:.9e},{:.6e},{:.6e},{:.6e},{:.9e},{:.9e},{:.9e},{:.6e},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{},{:016x},{:016x},{}",
@@ -747,9 +810,13 @@ pub fn run(args: &RunArgs) -> anyhow::Result<ExitCode> {
         None => String::new(),
     };
     println!(
-        "{}: {ticks} ticks ({} s) at {w}×{h} on {adapter} in {:.1} s{resumed_note}\n  {written} frames: frame_NNNNN.png (display, sRGB) and frame_NNNNN.exr (HDR, cd/m²), every {} ticks and the last\n  {} (deterministic per-tick rows)\n  {} (wall times)\n  {}\n  {} (with white, clipped and frame_times: PNG and SVG)\n  {} (animated PNG, {} frames of {}×{} at {} ms){snapshot_note}{auto_report}\n  {} (the report)\n  final digests: simulation {:016x}, world {:016x}",
+        "{}: {ticks} ticks ({} s) at {w}×{h} on {adapter}, visual system on the {} in {:.1} s{resumed_note}\n  {written} frames: frame_NNNNN.png (display, sRGB) and frame_NNNNN.exr (HDR, cd/m²), every {} ticks and the last\n  {} (deterministic per-tick rows)\n  {} (wall times)\n  {}\n  {} (with white, clipped and frame_times: PNG and SVG)\n  {} (animated PNG, {} frames of {}×{} at {} ms){snapshot_note}{auto_report}\n  {} (the report)\n  final digests: simulation {:016x}, world {:016x}",
         out_dir.display(),
         time_s(last.t_ns),
+        match plan.visual {
+            VisualKind::Cpu => "CPU",
+            VisualKind::Gpu => "GPU",
+        },
         started.elapsed().as_secs_f64(),
         plan.every,
         stats.display(),

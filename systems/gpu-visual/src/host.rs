@@ -230,6 +230,8 @@ pub struct VisualSystem {
     load_layout: wgpu::BindGroupLayout,
     load_pipeline: wgpu::ComputePipeline,
     source: Option<wgpu::BindGroup>,
+    /// A host's buffer the frame is copied from ([`VisualSystem::bind_buffer`]).
+    source_buffer: Option<wgpu::Buffer>,
     present: Option<Present>,
     /// The temporal state and its rules (first frame adapted, a cut
     /// snaps): the world's and `eyelight sequence`'s observer.
@@ -240,6 +242,8 @@ pub struct VisualSystem {
     /// The exclusion mask of the white-balance estimate (one bit per
     /// pixel, `None`: none) and the masked copy of the input it reads.
     mask: Option<MaskPass>,
+    /// The count of [`VisualSystem::count_dark`], made at its first call.
+    dark: Option<DarkPass>,
     measured: Option<Measured>,
     state: Option<VisualState>,
 }
@@ -454,11 +458,13 @@ impl VisualSystem {
             load_layout,
             load_pipeline,
             source: None,
+            source_buffer: None,
             present,
             observer,
             cut: false,
             metering: Metering::default(),
             mask: None,
+            dark: None,
             measured: None,
             state: None,
         })
@@ -514,6 +520,31 @@ impl VisualSystem {
                 })
         })?;
         self.source = Some(group);
+        self.source_buffer = None;
+        Ok(())
+    }
+
+    /// Reads the HDR frame from `buffer` (a host's buffer on the same
+    /// device of `3·w·h` f32, linear Rec.709, row-major, with `COPY_SRC`
+    /// usage: e.g. a renderer's frame) from the next frame on: each frame
+    /// copies it into [`VisualSystem::input`] on the device (no read-back).
+    pub fn bind_buffer(&mut self, buffer: &wgpu::Buffer) -> Result<(), GpuError> {
+        let bytes = (self.width * self.height) as u64 * 12;
+        if buffer.size() < bytes {
+            return Err(unsupported(format!(
+                "a frame buffer of {} bytes for a {}×{} visual system ({bytes} bytes)",
+                buffer.size(),
+                self.width,
+                self.height
+            )));
+        }
+        if !buffer.usage().contains(wgpu::BufferUsages::COPY_SRC) {
+            return Err(unsupported(
+                "a frame buffer without COPY_SRC usage".into(),
+            ));
+        }
+        self.source = None;
+        self.source_buffer = Some(buffer.clone());
         Ok(())
     }
 
@@ -528,6 +559,7 @@ impl VisualSystem {
             )));
         }
         self.source = None;
+        self.source_buffer = None;
         self.gpu
             .queue
             .write_buffer(&self.input, 0, bytemuck::cast_slice(pixels));
@@ -637,6 +669,14 @@ impl VisualSystem {
             dt,
             cut: std::mem::take(&mut self.cut),
         };
+        if let Some(buffer) = &self.source_buffer {
+            let mut enc = self
+                .gpu
+                .device
+                .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
+            enc.copy_buffer_to_buffer(buffer, 0, &self.input, 0, n as u64 * 12);
+            self.gpu.queue.submit([enc.finish()]);
+        }
         if let Some(group) = &self.source {
             let mut enc = self
                 .gpu
@@ -853,6 +893,20 @@ impl VisualSystem {
         Ok(self.state.as_ref().expect("just set"))
     }
 
+    /// The pixels of the last frame whose input luminance (cd/m², the
+    /// frame as given, Rec.709 weights in f32) is at or above `threshold`
+    /// and whose display channels are all below `display_max` (in the
+    /// settings' encoding): the display's black where the eye could see.
+    /// Reads back 4 bytes; waits for the device.
+    pub fn count_dark(&mut self, threshold: f32, display_max: f32) -> Result<u64, GpuError> {
+        if self.dark.is_none() {
+            self.dark = Some(DarkPass::new(&self.gpu, &self.input, &self.display)?);
+        }
+        let n = self.width * self.height;
+        let d = self.dark.as_ref().expect("just made");
+        d.count(&self.gpu, n, threshold, display_max)
+    }
+
     /// Waits for the last frame and reads the display pixels back (for
     /// tests and the command line; a real-time host draws into its target).
     pub fn read_display(&self) -> Result<Vec<[f32; 3]>, GpuError> {
@@ -973,6 +1027,104 @@ impl MaskPass {
             pass.dispatch_workgroups(x, y, 1);
         }
         gpu.queue.submit([enc.finish()]);
+    }
+}
+
+/// The shader of [`VisualSystem::count_dark`].
+pub const DARK_SHADER: &str = include_str!("dark.wgsl");
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct DarkParams {
+    pixels: u32,
+    threshold: f32,
+    display_max: f32,
+    _pad: u32,
+    weights: [f32; 4],
+}
+
+/// [`VisualSystem::count_dark`]'s pass.
+struct DarkPass {
+    params: wgpu::Buffer,
+    count: wgpu::Buffer,
+    group: wgpu::BindGroup,
+    pipeline: wgpu::ComputePipeline,
+}
+
+impl DarkPass {
+    fn new(
+        gpu: &GpuContext,
+        input: &wgpu::Buffer,
+        display: &wgpu::Buffer,
+    ) -> Result<DarkPass, GpuError> {
+        let d = &gpu.device;
+        gpu.checked(|| {
+            use wgpu::BufferUsages as U;
+            let params = new_buffer(d, "dark params", 32, U::UNIFORM | U::COPY_DST);
+            let count = new_buffer(
+                d,
+                "dark count",
+                4,
+                U::STORAGE | U::COPY_SRC | U::COPY_DST,
+            );
+            let layout = super::layout(
+                d,
+                "dark",
+                &[Slot::Uniform, Slot::Read, Slot::Read, Slot::Write],
+            );
+            let pl = d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("dark"),
+                bind_group_layouts: &[Some(&layout)],
+                immediate_size: 0,
+            });
+            let module = d.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some("dark.wgsl"),
+                source: wgpu::ShaderSource::Wgsl(DARK_SHADER.into()),
+            });
+            let pipeline = super::compute_pipeline(d, &pl, &module, "dark");
+            let group = super::bind_buffers(d, &layout, "dark", &[&params, input, display, &count]);
+            DarkPass {
+                params,
+                count,
+                group,
+                pipeline,
+            }
+        })
+    }
+
+    fn count(
+        &self,
+        gpu: &GpuContext,
+        n: u32,
+        threshold: f32,
+        display_max: f32,
+    ) -> Result<u64, GpuError> {
+        let w = eyelight_color::luminance::REC709_LUMINANCE;
+        let p = DarkParams {
+            pixels: n,
+            threshold,
+            display_max,
+            _pad: 0,
+            weights: [w[0] as f32, w[1] as f32, w[2] as f32, 0.0],
+        };
+        gpu.queue.write_buffer(&self.params, 0, bytemuck::bytes_of(&p));
+        gpu.queue.write_buffer(&self.count, 0, &[0u8; 4]);
+        let mut enc = gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
+        {
+            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("dark"),
+                timestamp_writes: None,
+            });
+            pass.set_bind_group(0, &self.group, &[]);
+            pass.set_pipeline(&self.pipeline);
+            let (x, y) = crate::tonemap::grid(n);
+            pass.dispatch_workgroups(x, y, 1);
+        }
+        gpu.queue.submit([enc.finish()]);
+        let bytes = gpu.read_buffer(&self.count, 4)?;
+        Ok(super::word(&bytes, 0) as u64)
     }
 }
 

@@ -128,6 +128,7 @@ pub(crate) fn word(bytes: &[u8], i: usize) -> u32 {
 
 /// Every WGSL source of the crate, by file name, for validation.
 pub const SHADERS: &[(&str, &str)] = &[
+    ("dark.wgsl", host::DARK_SHADER),
     ("load.wgsl", host::LOAD_SHADER),
     ("local/bilateral.wgsl", local::bilateral::SHADER),
     ("local/durand.wgsl", local::durand::SHADER),

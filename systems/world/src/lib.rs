@@ -40,7 +40,7 @@ use clock::SimClock;
 use components::{CameraState, LightState, ObjectState, StableId};
 use resources::*;
 use snapshot::{Dec, Enc};
-use visual::{Eye, EyeReadout, Measurement};
+use visual::{Eye, EyeReadout, Measurement, VisualPath};
 
 /// The schedule of one tick, in the order above, with ambiguity detection
 /// set to error (`initialize` then refuses any pair of conflicting systems
@@ -89,6 +89,20 @@ pub fn load(scenario_file: &Path) -> Result<(Scenario, Scene)> {
     Ok((scenario, loaded.scene))
 }
 
+/// Why `scenario`'s visual stages cannot run on the GPU with the CPU's
+/// results (`None`: they can; `visual::Eye::gpu_unsupported`); an error for
+/// stages the eye refuses on either path.
+pub fn gpu_unsupported(scenario: &Scenario) -> Result<Option<String>> {
+    let st = &scenario.stages;
+    let eye = Eye::new(
+        st.adaptation.model.as_str(),
+        st.tonemap.operator.as_str(),
+        st.tonemap.exposure_ev,
+        &st.white_balance,
+    )?;
+    Ok(eye.gpu_unsupported())
+}
+
 /// What one tick leaves for the caller.
 #[derive(Clone, Debug)]
 pub struct TickRecord {
@@ -108,19 +122,42 @@ pub struct Walkthrough {
 }
 
 impl Walkthrough {
-    /// A world for `scenario` over `scene`, rendered by `renderer`.
+    /// A world for `scenario` over `scene`, rendered by `renderer`, with
+    /// the visual system on the CPU (the specification).
     pub fn new(
         scenario: Scenario,
         scene: Scene,
         renderer: Box<dyn Renderer>,
     ) -> Result<Walkthrough> {
+        Walkthrough::with_visual(scenario, scene, renderer, VisualPath::Cpu)
+    }
+
+    /// [`Walkthrough::new`] with the visual system on `path`: on
+    /// [`VisualPath::Gpu`], the GPU visual system on the renderer's device
+    /// reads the renderer's frame buffer (an error for a renderer without
+    /// one, or an eye the GPU cannot run: `visual::Eye::gpu_unsupported`),
+    /// and the frames are read back only when [`Walkthrough::set_read_back`]
+    /// asks.
+    pub fn with_visual(
+        scenario: Scenario,
+        scene: Scene,
+        mut renderer: Box<dyn Renderer>,
+        path: VisualPath,
+    ) -> Result<Walkthrough> {
         let st = &scenario.stages;
-        let eye = Eye::new(
+        let mut eye = Eye::new(
             st.adaptation.model.as_str(),
             st.tonemap.operator.as_str(),
             st.tonemap.exposure_ev,
             &st.white_balance,
         )?;
+        if path == VisualPath::Gpu {
+            let frame = renderer
+                .device_frame()
+                .context("the GPU visual system needs a renderer on the GPU")?;
+            eye.use_gpu(&frame)?;
+            renderer.set_read_back(false);
+        }
         let request = WhiteBalanceRequest(eye.request());
         let mut world = World::new();
         world.spawn((StableId::CAMERA, CameraState(scenario.camera_at(0, &scene))));
@@ -199,6 +236,18 @@ impl Walkthrough {
             timings: *self.world.resource::<Timings>(),
             digests: *self.world.resource::<Digests>(),
         })
+    }
+
+    /// Whether the next ticks read the HDR frame back to the CPU
+    /// ([`Walkthrough::rendered`]'s pixels): always on the CPU path, which
+    /// meters them; on the GPU path only when asked (a frame to write; the
+    /// other ticks' frames stay on the device and their pixels are empty).
+    pub fn set_read_back(&mut self, read: bool) {
+        let gpu = self.eye().path() == VisualPath::Gpu;
+        self.world
+            .non_send_mut::<RendererSlot>()
+            .0
+            .set_read_back(read || !gpu);
     }
 
     /// The display frame of the last tick.

@@ -126,6 +126,31 @@ pub struct HdrFrame {
 /// Renders frames of one scene at one size.
 pub trait Renderer {
     fn render(&mut self, inputs: &FrameInputs) -> Result<HdrFrame>;
+
+    /// The device a GPU renderer renders on and the buffer each frame ends
+    /// in (`None`, the default: the frames exist only as
+    /// [`HdrFrame::pixels`]).
+    fn device_frame(&self) -> Option<DeviceFrame<'_>> {
+        None
+    }
+
+    /// Whether the next [`Renderer::render`] reads its frame back into
+    /// [`HdrFrame::pixels`] (the default, and what a renderer without a
+    /// [`Renderer::device_frame`] always does); `false`: the pixels may be
+    /// left empty, the frame staying on the device.
+    fn set_read_back(&mut self, _read: bool) {}
+}
+
+/// A frame on the device ([`Renderer::device_frame`]): the renderer's own
+/// device and queue, and its HDR frame buffer (3 f32 per pixel, linear
+/// Rec.709 in cd/m², row-major, top row first; `COPY_SRC` usage), valid
+/// after each [`Renderer::render`] until the next.
+pub struct DeviceFrame<'a> {
+    /// The frame's width and height in pixels.
+    pub size: (u32, u32),
+    pub device: &'a eyelight_gpu::wgpu::Device,
+    pub queue: &'a eyelight_gpu::wgpu::Queue,
+    pub hdr: &'a eyelight_gpu::wgpu::Buffer,
 }
 
 /// The objects of a scene (distinct [`eyelight_scene::Mesh::object`] names,
@@ -371,6 +396,9 @@ pub struct GpuRenderer {
     illuminants: Option<IlluminantPass>,
     /// Texels per side of each face of the eye cube map.
     cube_size: u32,
+    /// Whether frames are read back to [`HdrFrame::pixels`]
+    /// ([`Renderer::set_read_back`]).
+    read_back: bool,
 }
 
 impl GpuRenderer {
@@ -455,6 +483,7 @@ impl GpuRenderer {
             scaled: Vec::new(),
             illuminants: None,
             cube_size: DEFAULT_CUBE_SIZE,
+            read_back: true,
         })
     }
 
@@ -497,6 +526,19 @@ impl GpuRenderer {
 }
 
 impl Renderer for GpuRenderer {
+    fn device_frame(&self) -> Option<DeviceFrame<'_>> {
+        Some(DeviceFrame {
+            size: self.direct.size(),
+            device: &self.ctx.device,
+            queue: &self.ctx.queue,
+            hdr: self.direct.hdr(),
+        })
+    }
+
+    fn set_read_back(&mut self, read: bool) {
+        self.read_back = read;
+    }
+
     fn render(&mut self, inputs: &FrameInputs) -> Result<HdrFrame> {
         let request = inputs.illuminants;
         let parts = Parts {
@@ -623,8 +665,14 @@ impl Renderer for GpuRenderer {
                 )
             })??;
         }
+        // The copy to the read-back buffer is recorded either way (a copy on
+        // the device); only a frame that is read back waits for it and maps it.
         self.direct.submit_with_readback(&self.ctx, enc);
-        let pixels = self.direct.read_frame(&self.ctx)?;
+        let pixels = if self.read_back {
+            self.direct.read_frame(&self.ctx)?
+        } else {
+            Vec::new()
+        };
         if let Some(gi) = &mut self.gi {
             gi.finish(&self.ctx, &mut report)?;
         }

@@ -129,8 +129,11 @@ pub fn render(
     timings.render_s = t0.elapsed().as_secs_f64();
 }
 
-/// 5. Measure the frame's illuminant.
+/// 5. Measure the frame's illuminant (on the GPU path, the whole
+///    measurement and the white balance's step: `visual::measure_at`).
 pub fn measure(
+    clock: Res<SimClock>,
+    cut: Res<CutNow>,
     frame: Res<Rendered>,
     mut eye: NonSendMut<EyeSlot>,
     mut out: ResMut<Measured>,
@@ -142,7 +145,7 @@ pub fn measure(
     }
     let Some(f) = &frame.0 else { return };
     let t0 = Instant::now();
-    match visual::measure(&mut eye.0, f) {
+    match visual::measure_at(&mut eye.0, f, clock.dt_s(), cut.0) {
         Ok(m) => out.0 = Some(m),
         Err(e) => err.0 = Some(e.context("measure")),
     }
@@ -193,13 +196,15 @@ pub fn advance_adaptation(
     cut: Res<CutNow>,
     m: Res<Measured>,
     mut eye: NonSendMut<EyeSlot>,
-    err: Res<TickError>,
+    mut err: ResMut<TickError>,
 ) {
     if err.0.is_some() {
         return;
     }
     if let Some(m) = &m.0 {
-        eye.0.adapt(m, clock.dt_s(), cut.0);
+        if let Err(e) = eye.0.adapt(m, clock.dt_s(), cut.0) {
+            err.0 = Some(e.context("adapt"));
+        }
     }
 }
 

@@ -36,7 +36,7 @@
 use anyhow::{Context, Result};
 
 use super::snapshot::{Dec, Enc};
-use crate::renderer::{HdrFrame, IlluminantRequest};
+use crate::renderer::{DeviceFrame, HdrFrame, IlluminantRequest};
 use eyelight_scene::scenario::WhiteBalanceSettings;
 
 use eyelight_adapt::{Adapter, ModelKind, PercentileFilter, Stimulus};
@@ -227,11 +227,54 @@ pub fn measure(eye: &mut Eye, frame: &HdrFrame) -> Result<Measurement> {
     })
 }
 
+/// [`measure`] and, on the GPU path, the whole measurement of the tick:
+/// the GPU system's white-balance estimate and temporal step, and its
+/// luminance statistics of the metered frame (the frame as rendered in the
+/// default order, as balanced in the `integrated` order), from the
+/// renderer's frame buffer; `dt_s` and `cut` are the tick's. On the CPU
+/// path [`Eye::balance`] and [`measure_luminance`] follow.
+pub fn measure_at(eye: &mut Eye, frame: &HdrFrame, dt_s: f64, cut: bool) -> Result<Measurement> {
+    let Some(g) = &mut eye.gpu else {
+        return measure(eye, frame);
+    };
+    let v = &mut g.visual;
+    if g.masked {
+        v.set_exclusion(Some(&frame.illuminants.emitter_mask))
+            .map_err(gpu_err)
+            .context("the renderer's emitter mask")?;
+    }
+    if cut {
+        v.cut();
+    }
+    v.measure(dt_s).map_err(gpu_err)?;
+    let m = v.metered().context("the GPU system measured nothing")?;
+    let (scotopic, scotopic_adapting) = m.scotopic.unwrap_or((f64::NAN, f64::NAN));
+    let p = &m.stats.percentiles;
+    Ok(Measurement {
+        log_average: m.stats.log_average,
+        scotopic,
+        adapting: m.stats.adapting,
+        scotopic_adapting,
+        p01: p[0] as f64,
+        p50: p[3] as f64,
+        p99: p[6] as f64,
+        white_estimate: m
+            .estimate
+            .as_ref()
+            .map_or([f64::NAN; 2], |e| [e.xy.x, e.xy.y]),
+        stimulus: Some(m.stimulus),
+        estimate: m.estimate.clone(),
+    })
+}
+
 /// The luminance statistics of the frame `m` measured, and the stimulus
 /// adaptation follows: of the frame as rendered, or in the `integrated`
 /// order of the frame after the current white-balance correction (call
 /// after [`Eye::balance`]).
 pub fn measure_luminance(eye: &mut Eye, frame: &HdrFrame, m: &mut Measurement) -> Result<()> {
+    if eye.gpu.is_some() {
+        return Ok(()); // measured by `measure_at`
+    }
     let pixels: &[[f32; 3]] = if eye.integrated && eye.correct_into_balanced(&frame.pixels)? {
         &eye.balanced
     } else {
@@ -273,6 +316,56 @@ pub struct Eye {
     /// The scene frame after white balance (reused buffer).
     balanced: Vec<[f32; 3]>,
     display: Vec<[f32; 3]>,
+    /// The operator's name and the exposure, for the GPU visual system.
+    operator: String,
+    exposure_ev: f64,
+    /// The GPU visual system, when the eye runs there ([`Eye::use_gpu`]).
+    gpu: Option<GpuEye>,
+}
+
+/// Where the eye's visual system (metering, adaptation and white balance
+/// steps, display) runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VisualPath {
+    /// On the CPU, from the frame's pixels: the specification.
+    Cpu,
+    /// On the GPU renderer's device, from its frame buffer
+    /// (`eyelight-gpu-visual`), through the same observer.
+    Gpu,
+}
+
+/// The eye on the GPU: the visual system of `eyelight-gpu-visual` on the
+/// renderer's device, reading the renderer's frame buffer; its observer is
+/// the eye's state.
+struct GpuEye {
+    visual: eyelight_gpu_visual::VisualSystem,
+    /// The estimate leaves out the renderer's emitter mask.
+    masked: bool,
+    /// The linear display value of the first code above [`CRUSHED_CODE`].
+    black_max: f32,
+    /// [`Extremes`] of the last display frame.
+    extremes: Option<Extremes>,
+}
+
+/// The smallest linear display value whose 8-bit sRGB code
+/// (`quantize_u8(srgb_encode_fast(v))`, the display step's) is above
+/// `code`: a bisection over the f32 bits of [0, 1] (the code is monotone).
+fn first_above(code: u8) -> f32 {
+    use eyelight_color::transfer::{quantize_u8, srgb_encode_fast};
+    let (mut lo, mut hi) = (0u32, 1f32.to_bits());
+    while lo < hi {
+        let mid = lo + (hi - lo) / 2;
+        if quantize_u8(srgb_encode_fast(f32::from_bits(mid))) > code {
+            hi = mid;
+        } else {
+            lo = mid + 1;
+        }
+    }
+    f32::from_bits(lo)
+}
+
+fn gpu_err(e: eyelight_gpu_visual::GpuError) -> anyhow::Error {
+    anyhow::anyhow!("the GPU visual system: {e}")
 }
 
 impl Eye {
@@ -366,19 +459,151 @@ impl Eye {
             ),
             balanced: Vec::new(),
             display: Vec::new(),
+            operator: operator.to_owned(),
+            exposure_ev,
+            gpu: None,
         })
+    }
+
+    /// Why this eye cannot run on the GPU with the CPU's results (`None`:
+    /// it can): the GPU visual system meters without the CPU's histogram
+    /// (the `engine` model reads it), runs the operators of
+    /// `eyelight_gpu_visual::GPU_OPERATORS` and the image-space estimators,
+    /// and scales before it meters in the integrated order.
+    pub fn gpu_unsupported(&self) -> Option<String> {
+        if self.kind == ModelKind::Engine {
+            return Some(
+                "the engine model meters the CPU's luminance histogram, which the GPU does not make"
+                    .into(),
+            );
+        }
+        if !eyelight_gpu_visual::GPU_OPERATORS.contains(&self.operator.as_str()) {
+            return Some(format!(
+                "operator '{}' does not run on the GPU",
+                self.operator
+            ));
+        }
+        match &self.source {
+            Some(Source::Image { estimator, .. })
+                if !eyelight_gpu_visual::whitebalance::supported(estimator) =>
+            {
+                return Some(format!(
+                    "white-balance estimator '{}' does not run on the GPU",
+                    estimator.name()
+                ));
+            }
+            Some(Source::EyeLpv | Source::EyeCube | Source::SurfaceIrradiance) => {
+                return Some(
+                    "a renderer-based white-balance estimator runs on the CPU path only".into(),
+                );
+            }
+            _ => {}
+        }
+        if self.integrated && self.exposure_ev != 0.0 {
+            return Some(
+                "the integrated order with an exposure: the GPU meters the exposed frame".into(),
+            );
+        }
+        None
+    }
+
+    /// Runs the eye on the GPU visual system on `frame`'s device, reading
+    /// its frame buffer (the renderer's, each tick; no HDR read-back),
+    /// before the first tick. An error says why it cannot
+    /// ([`Eye::gpu_unsupported`], or the device's refusal).
+    pub fn use_gpu(&mut self, frame: &DeviceFrame<'_>) -> Result<()> {
+        if let Some(why) = self.gpu_unsupported() {
+            anyhow::bail!("the visual system cannot run on the GPU: {why}");
+        }
+        use eyelight_gpu_visual::{DisplayEncoding, Metering, VisualSettings, VisualSystem};
+        let (masked, white_balance) = match &self.source {
+            Some(Source::Image {
+                estimator,
+                masked,
+                downsample,
+            }) => (
+                *masked,
+                Some(eyelight_gpu_visual::WhiteBalanceSettings {
+                    estimator: estimator.clone(),
+                    downsample: *downsample,
+                    temporal: Some(TemporalParams::default()),
+                    ..Default::default()
+                }),
+            ),
+            _ => (false, None),
+        };
+        let settings = VisualSettings {
+            operator: self.operator.clone(),
+            params: OperatorParams::default(),
+            pipeline: PipelineOptions {
+                calibrate: Calibrate::Off,
+                exposure: self.exposure_ev,
+                ..PipelineOptions::default()
+            },
+            adaptation: Some(self.kind),
+            white_balance,
+            encoding: DisplayEncoding::Linear,
+            target_format: None,
+        };
+        let (w, h) = frame.size;
+        let mut visual =
+            VisualSystem::new(frame.device, frame.queue, w, h, settings).map_err(gpu_err)?;
+        visual.bind_buffer(frame.hdr).map_err(gpu_err)?;
+        visual.set_metering(Metering {
+            as_rendered: !self.integrated,
+            scotopic: true,
+        });
+        self.gpu = Some(GpuEye {
+            visual,
+            masked,
+            black_max: first_above(CRUSHED_CODE),
+            extremes: None,
+        });
+        Ok(())
+    }
+
+    /// Where the eye runs.
+    pub fn path(&self) -> VisualPath {
+        if self.gpu.is_some() {
+            VisualPath::Gpu
+        } else {
+            VisualPath::Cpu
+        }
+    }
+
+    /// [`Extremes`] of the last display frame as the GPU counted them
+    /// (`None` on the CPU path: [`extremes`] of the display and HDR frames).
+    pub fn extremes(&self) -> Option<Extremes> {
+        self.gpu.as_ref().and_then(|g| g.extremes)
+    }
+
+    /// The observer that holds the state: the GPU visual system's on the
+    /// GPU path.
+    fn obs(&self) -> &Observer {
+        match &self.gpu {
+            Some(g) => g.visual.observer(),
+            None => &self.observer,
+        }
     }
 
     /// Advance adaptation by `dt_s` seconds to the measured stimulus; the
     /// first call, or `cut`, adapts completely.
-    pub fn adapt(&mut self, m: &Measurement, dt_s: f64, cut: bool) {
-        let Some(s) = &m.stimulus else { return };
+    pub fn adapt(&mut self, m: &Measurement, dt_s: f64, cut: bool) -> Result<()> {
+        if let Some(g) = &mut self.gpu {
+            // The stimulus and the tick are those the GPU system measured.
+            return g.visual.adapt(dt_s).map_err(gpu_err);
+        }
+        let Some(s) = &m.stimulus else { return Ok(()) };
         self.observer.adapt(s, Tick { dt: dt_s, cut });
+        Ok(())
     }
 
     /// Advance the temporal white balance by `dt_s` seconds to the measured
     /// illuminant; the first call, or `cut`, adapts completely.
     pub fn balance(&mut self, m: &Measurement, dt_s: f64, cut: bool) {
+        if self.gpu.is_some() {
+            return; // the GPU system's measure balanced
+        }
         let Some(e) = &m.estimate else { return };
         self.observer.balance(e, Tick { dt: dt_s, cut });
     }
@@ -392,6 +617,35 @@ impl Eye {
         height: u32,
         pixels: &[[f32; 3]],
     ) -> Result<Vec<[u8; 3]>> {
+        use eyelight_color::transfer::{quantize_u8, srgb_encode_fast};
+        if self.gpu.is_some() {
+            let threshold = self.readout().threshold;
+            let g = self.gpu.as_mut().expect("checked");
+            g.visual.present(None).map_err(gpu_err)?;
+            let display: Vec<[u8; 3]> = g
+                .visual
+                .read_display()
+                .map_err(gpu_err)?
+                .iter()
+                .map(|p| p.map(|v| quantize_u8(srgb_encode_fast(v))))
+                .collect();
+            let n = display.len().max(1) as f64;
+            let clipped = display
+                .iter()
+                .filter(|d| d.iter().all(|&c| c >= CLIPPED_CODE))
+                .count();
+            // The CPU counts a pixel as crushed only when it is not clipped;
+            // a pixel below `black_max` in every channel never is.
+            let crushed = g
+                .visual
+                .count_dark(threshold as f32, g.black_max)
+                .map_err(gpu_err)?;
+            g.extremes = Some(Extremes {
+                clipped: clipped as f64 / n,
+                crushed: crushed as f64 / n,
+            });
+            return Ok(display);
+        }
         self.balanced.clear();
         self.balanced.extend_from_slice(pixels);
         self.display.resize(pixels.len(), [0.0; 3]);
@@ -404,7 +658,6 @@ impl Eye {
                 &mut self.display,
             )
             .context("frame size does not match its pixels")?;
-        use eyelight_color::transfer::{quantize_u8, srgb_encode_fast};
         Ok(self
             .display
             .iter()
@@ -448,14 +701,14 @@ impl Eye {
     /// The readout for `stats.csv` (NaN before the first tick).
     pub fn readout(&self) -> EyeReadout {
         let (cone, rod, threshold) =
-            self.observer
+            self.obs()
                 .adapter()
                 .map_or((f64::NAN, f64::NAN, f64::NAN), |a| {
                     let ad = a.adaptation();
                     (ad.cone, ad.rod, a.readout().threshold)
                 });
         let white = self
-            .observer
+            .obs()
             .white_state()
             .map_or([f64::NAN; 2], |w| [w.white().x, w.white().y]);
         EyeReadout {
@@ -472,13 +725,13 @@ impl Eye {
     /// and the illuminant estimator keep no state from frame to frame (only
     /// scratch buffers), so these are the whole temporal state of the eye.
     pub fn state_bits(&self) -> Vec<u64> {
-        self.observer.state_bits()
+        self.obs().state_bits()
     }
 
     /// Write the eye's temporal state (see [`Eye::state_bits`]) to a
     /// snapshot.
     pub fn save(&self, e: &mut Enc) {
-        match self.observer.adapter() {
+        match self.obs().adapter() {
             Some(a) => {
                 let bits = a.state_bits();
                 e.u8(1).u64(bits.len() as u64);
@@ -490,7 +743,7 @@ impl Eye {
                 e.u8(0);
             }
         }
-        match self.observer.white_state() {
+        match self.obs().white_state() {
             Some(w) => {
                 e.u8(1);
                 for b in w.state_bits() {
@@ -531,7 +784,10 @@ impl Eye {
         } else {
             None
         };
-        self.observer.set_state(adapter, white);
+        match &mut self.gpu {
+            Some(g) => g.visual.observer_mut().set_state(adapter, white),
+            None => self.observer.set_state(adapter, white),
+        }
         Ok(())
     }
 }
@@ -544,7 +800,7 @@ impl Eye {
     /// The plot point of the current state at `t_ns` for measurement `m`
     /// (`None` before the first [`Eye::adapt`]).
     pub fn plot_sample(&self, t_ns: u64, m: &Measurement) -> Option<PlotSample> {
-        let a = self.observer.adapter()?;
+        let a = self.obs().adapter()?;
         Some(PlotSample(eyelight_adapt::Sample {
             t_ns,
             stimulus: m.stimulus.as_ref()?.photopic,
