@@ -25,13 +25,13 @@
 
 use std::path::PathBuf;
 
-use eyelight_world::renderer::{scenario_gi, GpuRenderer};
-use eyelight_world::visual::VisualPath;
-use eyelight_world::{load, Walkthrough};
+use eyelight::renderer::{scenario_gi, GpuRenderer};
+use eyelight::world::visual::VisualPath;
+use eyelight::world::{load, Walkthrough};
 
 fn scenario(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../assets/scenarios")
+        .join("assets/scenarios")
         .join(name)
 }
 
@@ -54,7 +54,7 @@ fn rel(a: f64, b: f64) -> f64 {
 /// `exp(mean ln Y)` over the pixels with `Y` at or above the threshold of
 /// visibility (docs/display.md), in f64 from the frame's pixels.
 fn visible_log_average(px: &[[f32; 3]]) -> (f64, usize) {
-    let t = eyelight_image::stats::visibility_threshold();
+    let t = eyelight_hdr::stats::visibility_threshold();
     let (mut sum, mut n) = (0.0f64, 0usize);
     for p in px {
         let y = 0.2126 * p[0] as f64 + 0.7152 * p[1] as f64 + 0.0722 * p[2] as f64;
@@ -135,7 +135,7 @@ fn cloister_on_the_gpu_visual_system_matches_the_cpu() {
 #[test]
 fn the_gpu_path_needs_a_gpu_renderer_and_says_so() {
     let (sc, scene) = load(&scenario("cornell.ron")).unwrap();
-    let r = eyelight_world::flat::FlatRenderer {
+    let r = eyelight::world::flat::FlatRenderer {
         width: 8,
         height: 8,
     };
