@@ -25,7 +25,7 @@
 
 use eyelight_adapt::{Adapter, ModelKind, Stimulus};
 use eyelight_gpu_visual::whitebalance::WhiteBalancePass;
-use eyelight_gpu_visual::{map_image, VisualSettings, VisualSystem, WhiteBalanceSettings};
+use eyelight_gpu_visual::{map_image, Metering, VisualSettings, VisualSystem, WhiteBalanceSettings};
 use eyelight_gpu_visual::{GPU_OPERATORS, LOCAL_OPERATORS};
 use eyelight_tonemap::curves::AcesFit;
 use eyelight_tonemap::reinhard::{Key, White};
@@ -486,14 +486,9 @@ fn bad_settings_are_one_clear_error() {
             .expect("refused")
             .to_string()
     };
-    // Every operator of the CPU crate runs on the GPU, except the
-    // walkthrough's display model `photographic`, which the world's eye
-    // runs on the CPU (its GPU port is still to do).
-    let mut cpu: Vec<&str> = eyelight_tonemap::OPERATORS
-        .iter()
-        .copied()
-        .filter(|&o| o != "photographic")
-        .collect();
+    // Every operator of the CPU crate runs on the GPU, the walkthrough's
+    // display model `photographic` included.
+    let mut cpu: Vec<&str> = eyelight_tonemap::OPERATORS.to_vec();
     let mut gpu: Vec<&str> = GPU_OPERATORS.to_vec();
     cpu.sort_unstable();
     gpu.sort_unstable();
@@ -531,4 +526,92 @@ fn bad_settings_are_one_clear_error() {
     });
     assert!(e.contains("scale"), "{e}");
     assert!(VisualSystem::new(&ctx.device, &ctx.queue, 0, 4, VisualSettings::default()).is_err());
+}
+
+#[test]
+fn a_host_buffer_an_exclusion_mask_and_metering_as_rendered_follow_the_cpu() {
+    // The walkthrough's use: the frame comes from a host's buffer, the
+    // estimate leaves out a mask (a bright orange "lamp" block that would
+    // tint it), adaptation meters the frame as given while the operator sees
+    // the balanced one, and the dark count is that of the CPU's rule.
+    let ctx = ctx();
+    let (w, h, mut px) = photo("Desk.exr", 8);
+    let mask: Vec<bool> = (0..px.len()).map(|i| i % w < w / 4).collect();
+    for (p, &m) in px.iter_mut().zip(&mask) {
+        if m {
+            *p = [400.0, 150.0, 20.0];
+        }
+    }
+    let est = Estimator::ShadesOfGrey { p: 6.0 };
+    let s = VisualSettings {
+        adaptation: Some(ModelKind::Exponential),
+        white_balance: Some(WhiteBalanceSettings {
+            estimator: est,
+            ..Default::default()
+        }),
+        ..settings("photographic", &OperatorParams::default(), Default::default())
+    };
+    let mut v = VisualSystem::new(&ctx.device, &ctx.queue, w as u32, h as u32, s).unwrap();
+    let host = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("host frame"),
+        size: (px.len() * 12) as u64,
+        usage: wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    ctx.queue
+        .write_buffer(&host, 0, bytemuck::cast_slice(&px));
+    v.bind_buffer(&host).unwrap();
+    v.set_exclusion(Some(&mask)).unwrap();
+    v.set_metering(Metering {
+        as_rendered: true,
+        scotopic: true,
+    });
+    v.measure(0.0).unwrap();
+    let m = v.metered().unwrap().clone();
+    // The CPU: the estimate without the masked pixels, the statistics of
+    // the frame as given.
+    let view = ImageView::new(w, h, &px)
+        .unwrap()
+        .with_exclusion(&mask)
+        .unwrap();
+    let want = estimate(&view, &est, &EstimateOptions::default(), &mut Scratch::default()).unwrap();
+    let got = m.estimate.clone().unwrap();
+    compare_estimates("masked", &want, &got, 2e-5);
+    assert_eq!(got.used, want.used);
+    let unmasked = estimate(
+        &ImageView::new(w, h, &px).unwrap(),
+        &est,
+        &EstimateOptions::default(),
+        &mut Scratch::default(),
+    )
+    .unwrap();
+    assert!(
+        (unmasked.xy.x - want.xy.x).abs() > 0.01,
+        "the mask matters: {unmasked:?} vs {want:?}"
+    );
+    let stats = eyelight_hdr::luminance_stats(&px, Default::default());
+    assert!(rel(m.stats.adapting, stats.adapting) < 1e-5, "{m:?}");
+    assert!(rel(m.stimulus.photopic, stats.adapting) < 1e-5);
+    let sc = eyelight_tonemap::pipeline::scotopic_means(
+        &px,
+        stats.delta,
+        eyelight_hdr::stats::scotopic_visibility_threshold(),
+    );
+    assert!(rel(m.stimulus.scotopic, sc.adapting) < 1e-5, "{m:?} vs {sc:?}");
+    v.adapt(0.0).unwrap();
+    v.present(None).unwrap();
+    let display = v.read_display().unwrap();
+    // The dark count against the CPU's: input luminance at or above the
+    // threshold, every display channel below the bound.
+    for (threshold, bound) in [(0.0f32, 0.02f32), (1.0, 0.05), (f32::NAN, 1.0)] {
+        let want = px
+            .iter()
+            .zip(&display)
+            .filter(|(p, d)| {
+                eyelight_color::luminance_f32(**p) >= threshold && d.iter().all(|&c| c < bound)
+            })
+            .count() as u64;
+        let got = v.count_dark(threshold, bound).unwrap();
+        assert_eq!(got, want, "threshold {threshold}, bound {bound}");
+    }
 }
