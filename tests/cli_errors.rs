@@ -869,6 +869,16 @@ fn catalogue_rows(f: &Fixtures) -> Vec<Row> {
         v(&["run", &ron, "--renderer", "nope", "--out", &s(&o)]),
         &["--renderer", "'nope'"],
         "invalid value",
+        vec![o.clone()],
+    );
+    let mut args = run(&ron, &o);
+    args.extend(v(&["--visual", "gpu"]));
+    bad_value(
+        &mut rows,
+        "run",
+        args,
+        &["--visual gpu"],
+        "needs the GPU renderer",
         vec![o],
     );
 

@@ -66,7 +66,9 @@ fn visible_log_average(px: &[[f32; 3]]) -> (f64, usize) {
     ((sum / n as f64).exp(), n)
 }
 
-fn parity(name: &str, ticks: u64) {
+/// `empty`: the frame has pixels that see nothing (below the threshold of
+/// visibility), which the metering rule leaves out.
+fn parity(name: &str, ticks: u64, empty: bool) {
     let size = (160, 90);
     let mut cpu = walk(name, size, VisualPath::Cpu);
     let mut gpu = walk(name, size, VisualPath::Gpu);
@@ -82,6 +84,16 @@ fn parity(name: &str, ticks: u64) {
         // The metering rule, against the frame itself.
         let (want, visible) = visible_log_average(&frame);
         assert!(visible > 0, "{what}: nothing visible");
+        if empty {
+            // Over a tenth of the frame sees nothing: counted as δ they would
+            // pull the log-average well below the adapting luminance.
+            assert!(visible * 10 < frame.len() * 9, "{what}: {visible} visible");
+            assert!(
+                a.measurement.log_average * 4.0 < want,
+                "{what}: log-average {} vs adapting {want}",
+                a.measurement.log_average
+            );
+        }
         for (path, m) in [("cpu", &a.measurement), ("gpu", &b.measurement)] {
             assert!(
                 rel(m.adapting, want) < 1e-4,
@@ -122,14 +134,14 @@ fn parity(name: &str, ticks: u64) {
 fn cornell_on_the_gpu_visual_system_matches_the_cpu() {
     // Exponential adaptation, reinhard, shades of grey without the emitter;
     // over a quarter of the frame sees nothing.
-    parity("cornell.ron", 6);
+    parity("cornell.ron", 6, true);
 }
 
 #[test]
 fn cloister_on_the_gpu_visual_system_matches_the_cpu() {
     // The default walkthrough's stages: Ledda adaptation, the photographic
     // display model (cones and rods), shades of grey without the emitters.
-    parity("cloister.ron", 6);
+    parity("cloister.ron", 6, false);
 }
 
 #[test]

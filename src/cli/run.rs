@@ -399,10 +399,9 @@ fn fresh_plan(
         (Some(VisualKind::Gpu), RendererKind::Flat, _) => {
             bail!("--visual gpu needs the GPU renderer (--renderer gpu)")
         }
-        (Some(VisualKind::Gpu), _, Some(why)) => bail!(
-            "--visual gpu: {}: {why}",
-            scenario_file.display()
-        ),
+        (Some(VisualKind::Gpu), _, Some(why)) => {
+            bail!("--visual gpu: {}: {why}", scenario_file.display())
+        }
         (Some(v), ..) => v,
         (None, RendererKind::Gpu, None) => VisualKind::Gpu,
         (None, ..) => VisualKind::Cpu,

@@ -539,9 +539,7 @@ impl VisualSystem {
             )));
         }
         if !buffer.usage().contains(wgpu::BufferUsages::COPY_SRC) {
-            return Err(unsupported(
-                "a frame buffer without COPY_SRC usage".into(),
-            ));
+            return Err(unsupported("a frame buffer without COPY_SRC usage".into()));
         }
         self.source = None;
         self.source_buffer = Some(buffer.clone());
@@ -739,7 +737,8 @@ impl VisualSystem {
         let metering = self.metering;
         let rendered = if metering.as_rendered {
             // The frame as given: no balance, no scale.
-            let (stats, scotopic) = self.prepare_and_measure(n, None, 1.0, adapts && metering.scotopic)?;
+            let (stats, scotopic) =
+                self.prepare_and_measure(n, None, 1.0, adapts && metering.scotopic)?;
             Some((stats, scotopic))
         } else {
             None
@@ -747,12 +746,8 @@ impl VisualSystem {
         let operator_scotopic = self.operator.needs_scotopic();
         let want_scotopic =
             operator_scotopic || (rendered.is_none() && adapts && metering.scotopic);
-        let (stats, scotopic) = self.prepare_and_measure(
-            n,
-            Some(&correction.matrix_f32),
-            k,
-            want_scotopic,
-        )?;
+        let (stats, scotopic) =
+            self.prepare_and_measure(n, Some(&correction.matrix_f32), k, want_scotopic)?;
         let (met_stats, met_scotopic) = rendered.unwrap_or_else(|| (stats.clone(), scotopic));
         let mut fs = frame_stats(&met_stats);
         if metering.scotopic {
@@ -987,7 +982,11 @@ impl MaskPass {
                 U::STORAGE | U::COPY_DST,
             );
             let masked = new_buffer(d, "visual masked input", pixels as u64 * 12, U::STORAGE);
-            let layout = super::layout(d, "mask", &[Slot::Uniform, Slot::Read, Slot::Read, Slot::Write]);
+            let layout = super::layout(
+                d,
+                "mask",
+                &[Slot::Uniform, Slot::Read, Slot::Read, Slot::Write],
+            );
             let pl = d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
                 label: Some("mask"),
                 bind_group_layouts: &[Some(&layout)],
@@ -1061,12 +1060,7 @@ impl DarkPass {
         gpu.checked(|| {
             use wgpu::BufferUsages as U;
             let params = new_buffer(d, "dark params", 32, U::UNIFORM | U::COPY_DST);
-            let count = new_buffer(
-                d,
-                "dark count",
-                4,
-                U::STORAGE | U::COPY_SRC | U::COPY_DST,
-            );
+            let count = new_buffer(d, "dark count", 4, U::STORAGE | U::COPY_SRC | U::COPY_DST);
             let layout = super::layout(
                 d,
                 "dark",
@@ -1107,7 +1101,8 @@ impl DarkPass {
             _pad: 0,
             weights: [w[0] as f32, w[1] as f32, w[2] as f32, 0.0],
         };
-        gpu.queue.write_buffer(&self.params, 0, bytemuck::bytes_of(&p));
+        gpu.queue
+            .write_buffer(&self.params, 0, bytemuck::bytes_of(&p));
         gpu.queue.write_buffer(&self.count, 0, &[0u8; 4]);
         let mut enc = gpu
             .device

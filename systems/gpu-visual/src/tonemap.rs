@@ -188,10 +188,7 @@ impl GpuOperator {
     pub fn needs_scotopic(&self) -> bool {
         matches!(
             self.kind,
-            Kind::Mesopic
-                | Kind::Pattanaik
-                | Kind::Photographic
-                | Kind::Local { receptor: true }
+            Kind::Mesopic | Kind::Pattanaik | Kind::Photographic | Kind::Local { receptor: true }
         )
     }
 

@@ -25,7 +25,9 @@
 
 use eyelight_adapt::{Adapter, ModelKind, Stimulus};
 use eyelight_gpu_visual::whitebalance::WhiteBalancePass;
-use eyelight_gpu_visual::{map_image, Metering, VisualSettings, VisualSystem, WhiteBalanceSettings};
+use eyelight_gpu_visual::{
+    map_image, Metering, VisualSettings, VisualSystem, WhiteBalanceSettings,
+};
 use eyelight_gpu_visual::{GPU_OPERATORS, LOCAL_OPERATORS};
 use eyelight_tonemap::curves::AcesFit;
 use eyelight_tonemap::reinhard::{Key, White};
@@ -549,7 +551,11 @@ fn a_host_buffer_an_exclusion_mask_and_metering_as_rendered_follow_the_cpu() {
             estimator: est,
             ..Default::default()
         }),
-        ..settings("photographic", &OperatorParams::default(), Default::default())
+        ..settings(
+            "photographic",
+            &OperatorParams::default(),
+            Default::default(),
+        )
     };
     let mut v = VisualSystem::new(&ctx.device, &ctx.queue, w as u32, h as u32, s).unwrap();
     let host = ctx.device.create_buffer(&wgpu::BufferDescriptor {
@@ -558,8 +564,7 @@ fn a_host_buffer_an_exclusion_mask_and_metering_as_rendered_follow_the_cpu() {
         usage: wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST,
         mapped_at_creation: false,
     });
-    ctx.queue
-        .write_buffer(&host, 0, bytemuck::cast_slice(&px));
+    ctx.queue.write_buffer(&host, 0, bytemuck::cast_slice(&px));
     v.bind_buffer(&host).unwrap();
     v.set_exclusion(Some(&mask)).unwrap();
     v.set_metering(Metering {
@@ -574,7 +579,13 @@ fn a_host_buffer_an_exclusion_mask_and_metering_as_rendered_follow_the_cpu() {
         .unwrap()
         .with_exclusion(&mask)
         .unwrap();
-    let want = estimate(&view, &est, &EstimateOptions::default(), &mut Scratch::default()).unwrap();
+    let want = estimate(
+        &view,
+        &est,
+        &EstimateOptions::default(),
+        &mut Scratch::default(),
+    )
+    .unwrap();
     let got = m.estimate.clone().unwrap();
     compare_estimates("masked", &want, &got, 2e-5);
     assert_eq!(got.used, want.used);
@@ -597,7 +608,10 @@ fn a_host_buffer_an_exclusion_mask_and_metering_as_rendered_follow_the_cpu() {
         stats.delta,
         eyelight_hdr::stats::scotopic_visibility_threshold(),
     );
-    assert!(rel(m.stimulus.scotopic, sc.adapting) < 1e-5, "{m:?} vs {sc:?}");
+    assert!(
+        rel(m.stimulus.scotopic, sc.adapting) < 1e-5,
+        "{m:?} vs {sc:?}"
+    );
     v.adapt(0.0).unwrap();
     v.present(None).unwrap();
     let display = v.read_display().unwrap();
