@@ -586,7 +586,7 @@ fn a_host_buffer_an_exclusion_mask_and_metering_as_rendered_follow_the_cpu() {
         &mut Scratch::default(),
     )
     .unwrap();
-    let got = m.estimate.clone().unwrap();
+    let got = m.estimate.unwrap();
     compare_estimates("masked", &want, &got, 2e-5);
     assert_eq!(got.used, want.used);
     let unmasked = estimate(

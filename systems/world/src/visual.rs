@@ -255,15 +255,15 @@ pub fn measure_at(eye: &mut Eye, frame: &HdrFrame, dt_s: f64, cut: bool) -> Resu
         scotopic,
         adapting: m.stats.adapting,
         scotopic_adapting,
-        p01: p[0] as f64,
-        p50: p[3] as f64,
-        p99: p[6] as f64,
+        p01: p[0],
+        p50: p[3],
+        p99: p[6],
         white_estimate: m
             .estimate
             .as_ref()
             .map_or([f64::NAN; 2], |e| [e.xy.x, e.xy.y]),
         stimulus: Some(m.stimulus),
-        estimate: m.estimate.clone(),
+        estimate: m.estimate,
     })
 }
 
@@ -524,7 +524,7 @@ impl Eye {
             }) => (
                 *masked,
                 Some(eyelight_gpu_visual::WhiteBalanceSettings {
-                    estimator: estimator.clone(),
+                    estimator: *estimator,
                     downsample: *downsample,
                     temporal: Some(TemporalParams::default()),
                     ..Default::default()
@@ -618,9 +618,8 @@ impl Eye {
         pixels: &[[f32; 3]],
     ) -> Result<Vec<[u8; 3]>> {
         use eyelight_color::transfer::{quantize_u8, srgb_encode_fast};
-        if self.gpu.is_some() {
-            let threshold = self.readout().threshold;
-            let g = self.gpu.as_mut().expect("checked");
+        let threshold = self.readout().threshold;
+        if let Some(g) = &mut self.gpu {
             g.visual.present(None).map_err(gpu_err)?;
             let display: Vec<[u8; 3]> = g
                 .visual
