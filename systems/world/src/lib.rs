@@ -11,6 +11,12 @@
 //!
 //! [`Walkthrough::save_state`] and [`Walkthrough::restore_state`] carry the
 //! world across a snapshot ([`snapshot`]).
+//!
+//! The eye's steps (measure to display) run on the CPU from the frame read
+//! back ([`Walkthrough::new`]) or on the GPU renderer's device from its frame
+//! buffer ([`Walkthrough::with_visual`] with `VisualPath::Gpu`), through the
+//! same observer; the simulation digest does not depend on the path, the
+//! world digest (the eye's state floats) does.
 
 pub mod clock;
 pub mod components;

@@ -20,6 +20,20 @@
 //!    is applied to the scene frame, which the operator then tone maps with
 //!    the adaptation state; the result is quantised to 8-bit sRGB.
 //!
+//! Where it runs ([`VisualPath`]). On the CPU (the specification) the
+//! steps above read the frame's pixels. On the GPU ([`Eye::use_gpu`],
+//! `eyelight run --visual gpu`) an `eyelight_gpu_visual::VisualSystem` on the
+//! renderer's device reads the renderer's frame buffer: [`measure_at`] runs
+//! steps 1-3 there (the estimate without the emitter mask, the temporal
+//! white balance, the statistics of the frame the order meters), step 4
+//! steps the same observer (the visual system's, which holds the eye's
+//! state), step 5 tone maps on the device and reads back the display frame
+//! and one count of the pixels crushed where the eye could see
+//! ([`Eye::extremes`]); the HDR frame stays on the device. Both paths meter
+//! by the same rule (the log-average over the pixels at or above the
+//! threshold of visibility, `eyelight_image::stats`) and give the same state
+//! within 1e-4 and the same display within 1 code (`tests/world_gpu_visual.rs`).
+//!
 //! The two orders. The default follows `eyelight sequence`: adaptation
 //! meters the frame as rendered, and only the operator sees the balanced
 //! frame. The `integrated` order is the one of a visual system that adapts
