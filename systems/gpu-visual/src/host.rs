@@ -24,6 +24,14 @@
 //!    blurs or bilateral filters of the frame, `visual::local`) and display
 //!    encoding, and the draw into the target.
 //!
+//! With [`VisualSystem::set_metering`] the statistics adaptation follows are
+//! of the frame as given (before balance and scale; one more statistics
+//! pass) and the rods' stimulus is the frame's scotopic adapting luminance:
+//! the walkthrough's rules (`eyelight run --visual gpu`). A host's frame
+//! buffer ([`VisualSystem::bind_buffer`]) is copied on the device, and an
+//! exclusion mask ([`VisualSystem::set_exclusion`]) leaves pixels out of the
+//! estimate.
+//!
 //! Steps 1 and 3 advance one `eyelight_observer::Observer`, the per-tick
 //! rules of the CPU world and of `eyelight sequence`: the first frame starts
 //! adapted (the model's fixed point; the white of the first estimate, D65
