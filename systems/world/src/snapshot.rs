@@ -35,7 +35,7 @@ use super::digest::Fnv1a64;
 pub const MAGIC: [u8; 8] = *b"EYESNAP\x1a";
 /// The format version this build writes and reads. Bump it whenever the
 /// payload's fields change (a snapshot of another version is refused).
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 /// The largest payload a snapshot may hold, bytes (1 GiB).
 pub const MAX_PAYLOAD: u64 = 1 << 30;
 const HEADER: usize = 8 + 4 + 8 + 8 + 8;
@@ -271,9 +271,9 @@ mod tests {
         let msg = |f: &[u8]| format!("{:#}", decode(f).unwrap_err());
         assert!(msg(b"PNG....").contains("not an eyelight snapshot"));
         assert!(msg(&file[..file.len() - 1]).contains("truncated"));
-        let mut v2 = file.clone();
-        v2[8] = 2;
-        assert!(msg(&v2).contains("version 2"));
+        let mut other = file.clone();
+        other[8] = (VERSION + 1) as u8;
+        assert!(msg(&other).contains(&format!("version {}", VERSION + 1)));
         let mut flipped = file.clone();
         *flipped.last_mut().unwrap() ^= 1;
         assert!(msg(&flipped).contains("checksum"));
