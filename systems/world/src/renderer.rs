@@ -130,6 +130,31 @@ pub trait Renderer {
     /// Indirect light on or off for the next frames (a scenario's `changes`;
     /// `eyelight view`'s key). A renderer without indirect light ignores it.
     fn set_indirect(&mut self, _on: bool) {}
+
+    /// The device a GPU renderer renders on and the buffer each frame ends
+    /// in (`None`, the default: the frames exist only as
+    /// [`HdrFrame::pixels`]).
+    fn device_frame(&self) -> Option<DeviceFrame<'_>> {
+        None
+    }
+
+    /// Whether the next [`Renderer::render`] reads its frame back into
+    /// [`HdrFrame::pixels`] (the default, and what a renderer without a
+    /// [`Renderer::device_frame`] always does); `false`: the pixels may be
+    /// left empty, the frame staying on the device.
+    fn set_read_back(&mut self, _read: bool) {}
+}
+
+/// A frame on the device ([`Renderer::device_frame`]): the renderer's own
+/// device and queue, and its HDR frame buffer (3 f32 per pixel, linear
+/// Rec.709 in cd/m², row-major, top row first; `COPY_SRC` usage), valid
+/// after each [`Renderer::render`] until the next.
+pub struct DeviceFrame<'a> {
+    /// The frame's width and height in pixels.
+    pub size: (u32, u32),
+    pub device: &'a eyelight_gpu::wgpu::Device,
+    pub queue: &'a eyelight_gpu::wgpu::Queue,
+    pub hdr: &'a eyelight_gpu::wgpu::Buffer,
 }
 
 /// The objects of a scene (distinct [`eyelight_scene::Mesh::object`] names,
@@ -377,6 +402,9 @@ pub struct GpuRenderer {
     cube_size: u32,
     /// Whether the frames get the LPV's indirect light ([`Renderer::set_indirect`]).
     indirect: bool,
+    /// Whether frames are read back to [`HdrFrame::pixels`]
+    /// ([`Renderer::set_read_back`]).
+    read_back: bool,
 }
 
 impl GpuRenderer {
@@ -474,6 +502,7 @@ impl GpuRenderer {
             illuminants: None,
             cube_size: DEFAULT_CUBE_SIZE,
             indirect: true,
+            read_back: true,
         })
     }
 
@@ -518,6 +547,19 @@ impl GpuRenderer {
 impl Renderer for GpuRenderer {
     fn set_indirect(&mut self, on: bool) {
         self.indirect = on;
+    }
+
+    fn device_frame(&self) -> Option<DeviceFrame<'_>> {
+        Some(DeviceFrame {
+            size: self.direct.size(),
+            device: &self.ctx.device,
+            queue: &self.ctx.queue,
+            hdr: self.direct.hdr(),
+        })
+    }
+
+    fn set_read_back(&mut self, read: bool) {
+        self.read_back = read;
     }
 
     fn render(&mut self, inputs: &FrameInputs) -> Result<HdrFrame> {
@@ -647,8 +689,14 @@ impl Renderer for GpuRenderer {
                 )
             })??;
         }
+        // The copy to the read-back buffer is recorded either way (a copy on
+        // the device); only a frame that is read back waits for it and maps it.
         self.direct.submit_with_readback(&self.ctx, enc);
-        let pixels = self.direct.read_frame(&self.ctx)?;
+        let pixels = if self.read_back {
+            self.direct.read_frame(&self.ctx)?
+        } else {
+            Vec::new()
+        };
         if let Some(gi) = self.gi.as_mut().filter(|_| indirect) {
             gi.finish(&self.ctx, &mut report)?;
         }
