@@ -470,7 +470,7 @@ fn lookup_matches_the_cpu_specification() {
         .unwrap();
     let lookup = LpvLookupPass::new(&ctx, 8, 3, 4, 4).unwrap();
     for dampen in [true, false] {
-        let options = LookupOptions { dampen };
+        let options = LookupOptions { dampen, ..LookupOptions::default() };
         let mut enc = ctx.device.create_command_encoder(&Default::default());
         lookup
             .encode_volumes(&ctx, &mut enc, &lpv, &cascades, &options)
@@ -547,7 +547,7 @@ fn lookup_of_empty_cascades_is_skipped_exactly() {
             (p.into(), rng.unit().into())
         })
         .collect();
-    let look = LookupOptions { dampen: true };
+    let look = LookupOptions { dampen: true, ..LookupOptions::default() };
     let run = |mask: Option<&[bool]>| {
         let mut enc = ctx.device.create_command_encoder(&Default::default());
         lpv.encode_active(&ctx, &mut enc, &options, mask).unwrap();

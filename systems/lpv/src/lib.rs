@@ -41,6 +41,7 @@ pub mod propagate;
 pub mod sh;
 pub mod surface;
 pub mod synthetic;
+pub mod visibility;
 pub mod volume;
 
 pub use error::LpvError;
@@ -49,7 +50,10 @@ pub use inject::{
     blocking_potential, inject_flux_sources, inject_geometry, inject_vpls, orthographic_texel_area,
     perspective_texel_area, FluxSource, InjectReport, RsmTexel, Surfel,
 };
-pub use lookup::{cascade_irradiance, eye_irradiance, indirect_irradiance, sample, LookupOptions};
+pub use lookup::{
+    cascade_irradiance, eye_irradiance, indirect_irradiance, indirect_irradiance_occluded, sample,
+    LookupOptions,
+};
 pub use propagate::{propagate, propagate_step, FaceBlocking, PropagationOptions, Propagator};
 pub use surface::{sample_triangles, SurfaceSamples};
 pub use volume::{GeometryVolume, ShVolume};
@@ -81,6 +85,9 @@ pub struct Lpv {
     pub vpl_report: InjectReport,
     /// What the point-source injection did.
     pub source_report: InjectReport,
+    /// The finest cascade's geometry volume, when occlusion was on and there was geometry
+    /// (the lookup's visibility of coarse cells, [`indirect_irradiance_occluded`]).
+    pub fine_geometry: Option<GeometryVolume>,
 }
 
 impl Lpv {
@@ -111,6 +118,7 @@ impl Lpv {
             volumes,
             vpl_report,
             source_report,
+            fine_geometry: geometry.and_then(|g| g.into_iter().next()),
         })
     }
 
@@ -123,6 +131,13 @@ impl Lpv {
         n: Vec3,
         options: &LookupOptions,
     ) -> Result<[f32; 3], LpvError> {
-        indirect_irradiance(&self.cascades, &self.volumes, p, n, options)
+        indirect_irradiance_occluded(
+            &self.cascades,
+            &self.volumes,
+            self.fine_geometry.as_ref(),
+            p,
+            n,
+            options,
+        )
     }
 }

@@ -22,30 +22,55 @@
 //!    ([`Cascade::weight`]: 1 inside, fading to 0 over `blend_cells` at the border, where a
 //!    cascade's light would otherwise stop at a hard edge). Selecting one cascade instead would
 //!    drop the light of the VPLs that the others hold.
+//! 5. **Visibility of coarse cells** ([`crate::visibility`]): in every cascade but the finest,
+//!    each corner's trilinear weight is multiplied by the transmittance of the finest
+//!    cascade's geometry volume from the receiver to the corner cell's centre and the weights
+//!    renormalised, so a coarse cell whose centre lies beyond a wall (the sunlit outside of a
+//!    room) does not light the room ([`indirect_irradiance_occluded`]; without a geometry
+//!    volume, or with `occlusion: false`, the plain trilinear lookup).
 
 use glam::Vec3;
 
 use crate::error::LpvError;
 use crate::grid::Cascade;
 use crate::sh::{self, Sh4};
-use crate::volume::ShVolume;
+use crate::visibility::{Occluder, MIN_VISIBLE_WEIGHT};
+use crate::volume::{GeometryVolume, ShVolume};
 
 /// How to look up.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct LookupOptions {
     /// Dampen light bleeding through thin geometry (module documentation, step 3); default true.
     pub dampen: bool,
+    /// Weight coarse cascades' corner cells by their visibility through the finest cascade's
+    /// geometry volume (module documentation, step 5); default true.
+    pub occlusion: bool,
 }
 
 impl Default for LookupOptions {
     fn default() -> Self {
-        Self { dampen: true }
+        Self {
+            dampen: true,
+            occlusion: true,
+        }
     }
 }
 
 /// The trilinearly interpolated SH of each colour at world point `p` (m), clamped to the edge.
 /// A non-finite `p` gives zeros.
 pub fn sample(cascade: &Cascade, volume: &ShVolume, p: Vec3) -> [Sh4; 3] {
+    sample_visible(cascade, volume, p, None)
+}
+
+/// [`sample`] with each corner's weight `w_c` multiplied by its visibility `T_c` from `from`
+/// (an [`Occluder`] and the receiver's start point, [`Occluder::start`]) and the sum divided by
+/// `Σ w_c·T_c` (zeros when that is below [`MIN_VISIBLE_WEIGHT`]); with `None`, [`sample`].
+pub fn sample_visible(
+    cascade: &Cascade,
+    volume: &ShVolume,
+    p: Vec3,
+    from: Option<(&Occluder, Vec3)>,
+) -> [Sh4; 3] {
     let n = cascade.resolution as usize;
     let u = cascade.grid_coords(p) - 0.5;
     if !u.is_finite() {
@@ -61,6 +86,7 @@ pub fn sample(cascade: &Cascade, volume: &ShVolume, p: Vec3) -> [Sh4; 3] {
     ];
     let fr = [u.x - i0[0] as f32, u.y - i0[1] as f32, u.z - i0[2] as f32];
     let mut out = [[0.0f32; 4]; 3];
+    let mut visible = 0.0f32;
     for corner in 0..8usize {
         let d = [corner & 1, (corner >> 1) & 1, (corner >> 2) & 1];
         let mut w = 1.0f32;
@@ -69,10 +95,21 @@ pub fn sample(cascade: &Cascade, volume: &ShVolume, p: Vec3) -> [Sh4; 3] {
             w *= if d[a] == 1 { fr[a] } else { 1.0 - fr[a] };
             cell[a] = (i0[a] + d[a]).min(n - 1) as u32;
         }
+        if let Some((occ, start)) = from {
+            w *= occ.transmittance(start, cascade.cell_center(cell));
+            visible += w;
+        }
         let idx = cascade.cell_index(cell);
         for (colour, o) in out.iter_mut().enumerate() {
             *o = sh::add(*o, sh::scale(volume.cell(colour, idx), w));
         }
+    }
+    if from.is_some() {
+        if visible < MIN_VISIBLE_WEIGHT {
+            return [[0.0; 4]; 3];
+        }
+        let r = 1.0 / visible;
+        out = out.map(|o| sh::scale(o, r));
     }
     out
 }
@@ -106,8 +143,22 @@ pub fn cascade_irradiance(
     n: Vec3,
     options: &LookupOptions,
 ) -> [f32; 3] {
+    cascade_irradiance_visible(cascade, volume, p, n, options, None)
+}
+
+/// [`cascade_irradiance`] with the corner cells weighted by their visibility through
+/// `occluder` ([`sample_visible`]; the dampening's two samples stay plain trilinear).
+pub fn cascade_irradiance_visible(
+    cascade: &Cascade,
+    volume: &ShVolume,
+    p: Vec3,
+    n: Vec3,
+    options: &LookupOptions,
+    occluder: Option<&Occluder>,
+) -> [f32; 3] {
     let inv_area = 1.0 / (cascade.cell_size * cascade.cell_size);
-    let a = sample(cascade, volume, p);
+    let from = occluder.map(|o| (o, o.start(p, n)));
+    let a = sample_visible(cascade, volume, p, from);
     let damp = if options.dampen {
         dampening(cascade, volume, p, n)
     } else {
@@ -126,6 +177,35 @@ pub fn indirect_irradiance(
     n: Vec3,
     options: &LookupOptions,
 ) -> Result<[f32; 3], LpvError> {
+    indirect_irradiance_occluded(cascades, volumes, None, p, n, options)
+}
+
+/// [`indirect_irradiance`] with `fine_geometry`, the finest cascade's geometry volume: with it
+/// and `options.occlusion`, every cascade but the finest is looked up with its corner cells
+/// weighted by their visibility through it (module documentation, step 5). Errors when
+/// `volumes` do not match `cascades` or the geometry volume does not match the finest cascade.
+pub fn indirect_irradiance_occluded(
+    cascades: &[Cascade],
+    volumes: &[ShVolume],
+    fine_geometry: Option<&GeometryVolume>,
+    p: Vec3,
+    n: Vec3,
+    options: &LookupOptions,
+) -> Result<[f32; 3], LpvError> {
+    if fine_geometry.is_some_and(|g| cascades.first().is_none_or(|c| c.resolution != g.resolution()))
+    {
+        return Err(LpvError::Mismatch(
+            "indirect_irradiance_occluded: the geometry volume does not match the finest cascade"
+                .into(),
+        ));
+    }
+    let occluder = match (fine_geometry, options.occlusion) {
+        (Some(gv), true) if !gv.is_empty() => Some(Occluder {
+            fine: &cascades[0],
+            gv,
+        }),
+        _ => None,
+    };
     if cascades.len() != volumes.len()
         || cascades
             .iter()
@@ -139,12 +219,13 @@ pub fn indirect_irradiance(
         )));
     }
     let mut out = [0.0f32; 3];
-    for (c, v) in cascades.iter().zip(volumes) {
+    for (k, (c, v)) in cascades.iter().zip(volumes).enumerate() {
         let w = c.weight(p);
         if w == 0.0 {
             continue;
         }
-        let e = cascade_irradiance(c, v, p, n, options);
+        let occ = if k == 0 { None } else { occluder.as_ref() };
+        let e = cascade_irradiance_visible(c, v, p, n, options, occ);
         for (o, e) in out.iter_mut().zip(e) {
             *o += w * e;
         }

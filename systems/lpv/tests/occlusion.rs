@@ -62,7 +62,7 @@ fn source_at(c: &Cascade, p: [f32; 3]) -> Vec<ShVolume> {
 }
 
 fn irradiance(c: &Cascade, v: &ShVolume, p: Vec3, n: Vec3) -> f32 {
-    lookup::cascade_irradiance(c, v, p, n, &LookupOptions { dampen: false })[0]
+    lookup::cascade_irradiance(c, v, p, n, &LookupOptions { dampen: false, ..LookupOptions::default() })[0]
 }
 
 #[test]
@@ -171,7 +171,7 @@ fn light_reaching_a_surface_from_behind_is_dampened() {
     }
     let lit = propagate(&v, None, &PropagationOptions::default()).unwrap();
     let p = Vec3::new(8.0, 8.5, 8.5);
-    let raw = lookup::cascade_irradiance(&c, &lit[0], p, Vec3::X, &LookupOptions { dampen: false });
+    let raw = lookup::cascade_irradiance(&c, &lit[0], p, Vec3::X, &LookupOptions { dampen: false, ..LookupOptions::default() });
     let damped = lookup::cascade_irradiance(&c, &lit[0], p, Vec3::X, &LookupOptions::default());
     println!(
         "leak through the surface: {:.4} lx raw, {:.4} lx dampened",

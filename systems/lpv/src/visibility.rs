@@ -1,0 +1,91 @@
+//! Receiver-side visibility of a coarse cascade's cells through the finest cascade's geometry
+//! volume: the lookup's answer to light that leaks through walls thinner than a coarse cell.
+//!
+//! A coarse cascade (cells of 0.5-2 m around a room of a few metres) cannot hold a wall: its
+//! cells straddle the walls and the roof, so the light of the sunlit outside sits in cells
+//! whose centres lie outside the room, and the trilinear lookup inside reads them. The finest
+//! cascade's geometry volume resolves the walls (its cells are no wider than the finest cell,
+//! and the surface samples fill it, `crate::surface`), so each coarse corner cell the lookup
+//! reads is weighted by how much of the straight path from the receiver to the cell's centre
+//! that volume lets through — the corner-visibility weighting of irradiance probes (Majercik
+//! et al., "Dynamic Diffuse Global Illumination with Ray-Traced Irradiance Probes", JCGT 8(2),
+//! 2019, §4: probes behind a wall get no weight, the others are renormalised), with the
+//! geometry volume's fuzzy occlusion (Kaplanyan & Dachsbacher, I3D 2010, §5.3) in place of a
+//! ray cast:
+//!
+//! ```text
+//! a = p + s₀·n                                  (start one finest cell off the surface, m)
+//! u(t) = g₀(a) + t·(g₀(c) − g₀(a)) + ½,         g₀(x) = x/s₀ − origin₀  (GV coordinates)
+//! K = max(1, ⌈‖g₀(c) − g₀(a)‖∞⌉) samples, t = i/K, i = 0..K−1 (at most one GV cell apart
+//!     along each axis, so an axis-aligned wall's one-cell slab is never stepped over)
+//! T(p, c) = Π over the distinct GV cells ⌊u(t)⌋ inside the volume of (1 − clamp(c₀·b₀ + |c₁·b⃗·ω|, 0, 1))
+//! ```
+//!
+//! with `ω = (c − a)/‖c − a‖` and `b` the GV cell's blocking SH (the propagation's two-sided
+//! evaluation, `crate::propagate`). Samples outside the finest volume block nothing. The
+//! weights of the eight corners become `w_c·T_c / Σ w_c·T_c` (0 when the sum is below
+//! [`MIN_VISIBLE_WEIGHT`]: every corner lies behind geometry). In free space `T = 1` and the
+//! lookup is the plain trilinear one. A corner behind the receiver's own surface is behind
+//! that surface's GV cell, so the same test drops it (the receiver-side test).
+
+use glam::Vec3;
+
+use crate::grid::Cascade;
+use crate::sh;
+use crate::volume::GeometryVolume;
+
+/// Below this total visible weight a coarse lookup gives 0 (all eight corners occluded).
+pub const MIN_VISIBLE_WEIGHT: f32 = 1e-4;
+
+/// The finest cascade and its geometry volume, and where a receiver's paths start.
+#[derive(Debug, Clone, Copy)]
+pub struct Occluder<'a> {
+    /// The finest cascade (its grid places the geometry volume).
+    pub fine: &'a Cascade,
+    /// Its geometry volume.
+    pub gv: &'a GeometryVolume,
+}
+
+impl Occluder<'_> {
+    /// The start of the receiver's paths: `p + s₀·n` (m).
+    pub fn start(&self, p: Vec3, n: Vec3) -> Vec3 {
+        p + n * self.fine.cell_size
+    }
+
+    /// The transmittance `T(a, c)` of the module documentation, in [0, 1], from the start
+    /// point `a` to the world point `c` (a coarse cell's centre). Non-finite input gives 1.
+    pub fn transmittance(&self, a: Vec3, c: Vec3) -> f32 {
+        let ua = self.fine.grid_coords(a) + 0.5;
+        let d = self.fine.grid_coords(c) + 0.5 - ua;
+        let w = c - a;
+        let len = w.length();
+        if !(ua.is_finite() && d.is_finite() && len > 0.0 && len.is_finite()) {
+            return 1.0;
+        }
+        let dir = w / len;
+        let y = sh::basis(dir);
+        let steps = d.abs().max_element().ceil().max(1.0) as u32;
+        let m = (self.gv.resolution() + 1) as f32;
+        let mut t = 1.0f32;
+        let mut prev = usize::MAX;
+        for i in 0..steps {
+            let u = ua + d * (i as f32 / steps as f32);
+            if !(u.min_element() >= 0.0 && u.max_element() < m) {
+                continue;
+            }
+            let f = u.floor();
+            let cell = self.gv.cell_index(f.x as usize, f.y as usize, f.z as usize);
+            if cell == prev {
+                continue;
+            }
+            prev = cell;
+            let b = self.gv.cell(cell);
+            let l1 = b[1] * y[1] + b[2] * y[2] + b[3] * y[3];
+            t *= 1.0 - (b[0] * y[0] + l1.abs()).clamp(0.0, 1.0);
+            if t == 0.0 {
+                break;
+            }
+        }
+        t
+    }
+}
