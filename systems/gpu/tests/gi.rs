@@ -25,8 +25,9 @@ use eyelight_gpu::{
     RsmPass, RsmSettings, SceneBuffers, SceneData, Vertex,
 };
 use eyelight_lpv::{
-    indirect_irradiance, inject_geometry, inject_vpls, Cascade, LookupOptions, LpvConfig,
-    PropagationOptions, RsmTexel, ShVolume, Surfel,
+    indirect_irradiance, indirect_irradiance_occluded, inject_geometry, inject_vpls,
+    sample_triangles, Cascade, LookupOptions, LpvConfig, PropagationOptions, RsmTexel, ShVolume,
+    Surfel,
 };
 use glam::{Mat4, Vec3};
 
@@ -514,6 +515,93 @@ fn lookup_matches_the_cpu_specification() {
         assert!(lit > 300, "{lit} points lit");
         assert!(worst <= 1e-5 * scale, "lookup: {worst} > 1e-5 × {scale}");
     }
+}
+
+/// The lookup's visibility of coarse cells through the finest geometry volume
+/// (`eyelight_lpv::visibility`) on the GPU: the walls of a closed 1.5 m box (surface samples)
+/// in the geometry volumes, VPLs inside and outside it; every lookup within 1e-5 of the largest
+/// value of the CPU specification's `indirect_irradiance_occluded`, and the visibility changes
+/// the answer (else the test would not test it).
+#[test]
+fn lookup_with_visibility_matches_the_cpu_specification() {
+    let ctx = ctx();
+    let cascades = config().cascades_around(Vec3::new(0.1, 0.2, -0.3)).unwrap();
+    let mut rng = Lcg(31);
+    let texels = random_texels(&mut rng, 800);
+    let mut injected: Vec<ShVolume> = cascades
+        .iter()
+        .map(|c| ShVolume::new(c.resolution))
+        .collect();
+    inject_vpls(&cascades, &mut injected, &texels).unwrap();
+    let (lo, hi) = (Vec3::new(-0.7, -0.6, -0.8), Vec3::new(0.8, 0.9, 0.7));
+    let mut tris = Vec::new();
+    for a in 0..3 {
+        for side in [lo, hi] {
+            let (b, c) = ((a + 1) % 3, (a + 2) % 3);
+            let corner = |u: f32, v: f32| {
+                let mut p = Vec3::ZERO;
+                p[a] = side[a];
+                p[b] = u;
+                p[c] = v;
+                p
+            };
+            let (p0, p1, p2, p3) = (
+                corner(lo[b], lo[c]),
+                corner(hi[b], lo[c]),
+                corner(hi[b], hi[c]),
+                corner(lo[b], hi[c]),
+            );
+            tris.push([p0, p1, p2]);
+            tris.push([p0, p2, p3]);
+        }
+    }
+    let surfels = sample_triangles(&tris, 0.5 * cascades[0].cell_size).surfels;
+    let views: [&[Surfel]; 1] = [&surfels];
+    let gvs: Vec<_> = cascades
+        .iter()
+        .map(|c| inject_geometry(c, &views).0)
+        .collect();
+    let mut lpv = LpvPropagationPass::new(&ctx, &[8, 8, 8]).unwrap();
+    let volumes = lpv
+        .propagate(&ctx, &injected, Some(&gvs), &PropagationOptions::default())
+        .unwrap();
+    let lookup = LpvLookupPass::new(&ctx, 8, 3, 4, 4).unwrap();
+    let options = LookupOptions::default();
+    let mut enc = ctx.device.create_command_encoder(&Default::default());
+    lookup
+        .encode_volumes(&ctx, &mut enc, &lpv, &cascades, &options)
+        .unwrap();
+    ctx.queue.submit([enc.finish()]);
+    let points: Vec<([f32; 3], [f32; 3])> = (0..2000)
+        .map(|_| {
+            let r = 3.0;
+            let p = Vec3::new(rng.range(-r, r), rng.range(-r, r), rng.range(-r, r));
+            (p.into(), rng.unit().into())
+        })
+        .collect();
+    let gpu = lookup
+        .lookup_points(&ctx, &cascades, &options, &points)
+        .unwrap();
+    let (mut worst, mut scale, mut changed) = (0.0f64, 0.0f64, 0);
+    for ((p, n), g) in points.iter().zip(&gpu) {
+        let (p, n) = (Vec3::from(*p), Vec3::from(*n));
+        let c = indirect_irradiance_occluded(&cascades, &volumes, Some(&gvs[0]), p, n, &options)
+            .unwrap();
+        let plain = indirect_irradiance(&cascades, &volumes, p, n, &options).unwrap();
+        changed += (plain != c) as usize;
+        for (a, b) in c.iter().zip(g) {
+            assert!(b.is_finite(), "{b} (unwritten?)");
+            worst = worst.max((*a as f64 - *b as f64).abs());
+            scale = scale.max(*a as f64);
+        }
+    }
+    println!(
+        "lookup with visibility: {changed} of {} points changed by it, max |gpu − cpu| = {worst:.3e} of max {scale:.3e}",
+        points.len()
+    );
+    assert!(scale > 0.0);
+    assert!(changed > 200, "{changed} points changed by the visibility");
+    assert!(worst <= 1e-5 * scale, "lookup: {worst} > 1e-5 × {scale}");
 }
 
 /// Cascades nothing was injected into are neither propagated nor looked up

@@ -283,6 +283,7 @@ impl EyeCube {
                             entry(9, range(&faces, k as u64, face_bytes)),
                             entry(10, range(&indirect, k as u64, face_bytes)),
                             entry(11, unused.as_entire_binding()),
+                            entry(12, lookup.fine_geometry().as_entire_binding()),
                         ],
                     }));
                 }

@@ -57,6 +57,11 @@ pub struct LpvLookupPass {
     pack_params: Vec<wgpu::Buffer>,
     /// Bit k: cascade k is looked up (set by [`Self::encode_volumes_active`]).
     active: AtomicU32,
+    /// A copy of the finest cascade's geometry volume (`4·(N+1)³` f32), for the visibility of
+    /// coarse cells (`lookup.wgsl`, `eyelight_lpv::visibility`).
+    gv0: wgpu::Buffer,
+    /// 1: the copy holds geometry and the visibility is on (set by [`Self::encode_volumes_active`]).
+    occlusion: AtomicU32,
 }
 
 impl LpvLookupPass {
@@ -93,6 +98,7 @@ impl LpvLookupPass {
                     storage_entry(1, S::COMPUTE, true),
                     storage_entry(2, S::COMPUTE, true),
                     storage_entry(3, S::COMPUTE, false),
+                    storage_entry(12, S::COMPUTE, true),
                 ],
             );
             let float = wgpu::TextureSampleType::Float { filterable: false };
@@ -110,6 +116,7 @@ impl LpvLookupPass {
                     storage_entry(9, S::COMPUTE, false),
                     storage_entry(10, S::COMPUTE, false),
                     storage_entry(11, S::COMPUTE, false),
+                    storage_entry(12, S::COMPUTE, true),
                 ],
             );
             let (pack_layout, pk) = layouts(
@@ -135,6 +142,12 @@ impl LpvLookupPass {
                 pack_layout,
                 pack_params,
                 active: AtomicU32::new((1u32 << count) - 1),
+                gv0: buf(
+                    "lpv lookup geometry volume",
+                    16 * (n as u64 + 1).pow(3),
+                    U::STORAGE | U::COPY_DST,
+                ),
+                occlusion: AtomicU32::new(0),
                 n,
                 count,
                 grid: buf(
@@ -196,6 +209,21 @@ impl LpvLookupPass {
             .filter(|&k| on(k))
             .fold(0, |m, k| m | 1 << k);
         self.active.store(mask, Ordering::Relaxed);
+        let occlusion = options.occlusion && self.count > 1 && lpv.has_geometry(0);
+        self.occlusion.store(occlusion as u32, Ordering::Relaxed);
+        if occlusion {
+            let gv = lpv.geometry_buffer(0).ok_or_else(|| {
+                GpuError::Unsupported("the propagation pass has no cascade 0".into())
+            })?;
+            if gv.size() != self.gv0.size() {
+                return Err(GpuError::Unsupported(format!(
+                    "a geometry volume of {} bytes for a lookup of {}",
+                    gv.size(),
+                    self.gv0.size()
+                )));
+            }
+            enc.copy_buffer_to_buffer(gv, 0, &self.gv0, 0, self.gv0.size());
+        }
         self.write_grid(ctx, cascades, options, 0)?;
         let len = 12 * (self.n as u64).pow(3) * 4;
         let mut groups = Vec::with_capacity(self.count);
@@ -255,7 +283,12 @@ impl LpvLookupPass {
                 cascades[0].camera.z,
             ],
             cascades: [[0.0; 4]; MAX_CASCADES],
-            active: [self.active.load(Ordering::Relaxed), 0, 0, 0],
+            active: [
+                self.active.load(Ordering::Relaxed),
+                self.occlusion.load(Ordering::Relaxed) & options.occlusion as u32,
+                0,
+                0,
+            ],
         };
         for (k, c) in cascades.iter().enumerate() {
             let o = c.origin_cell.as_vec3();
@@ -303,12 +336,24 @@ impl LpvLookupPass {
                 usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
             },
         );
-        let group = buffer_group(
-            d,
-            "lpv lookup points",
-            &self.points_layout,
-            &[&self.grid, &self.volumes, &input, &out],
-        );
+        let entries: Vec<wgpu::BindGroupEntry> = [
+            (0, &self.grid),
+            (1, &self.volumes),
+            (2, &input),
+            (3, &out),
+            (12, &self.gv0),
+        ]
+        .into_iter()
+        .map(|(binding, b)| wgpu::BindGroupEntry {
+            binding,
+            resource: b.as_entire_binding(),
+        })
+        .collect();
+        let group = d.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("lpv lookup points"),
+            layout: &self.points_layout,
+            entries: &entries,
+        });
         let mut enc = d.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
         {
             let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
@@ -354,6 +399,7 @@ impl LpvLookupPass {
                 entry(9, direct.hdr().as_entire_binding()),
                 entry(10, self.indirect.as_entire_binding()),
                 entry(11, direct.irradiance().as_entire_binding()),
+                entry(12, self.gv0.as_entire_binding()),
             ],
         }))
     }
@@ -367,6 +413,11 @@ impl LpvLookupPass {
     /// The grid uniform and the volumes of the last [`Self::encode_volumes`].
     pub(crate) fn grid_and_volumes(&self) -> (&wgpu::Buffer, &wgpu::Buffer) {
         (&self.grid, &self.volumes)
+    }
+
+    /// The copy of the finest cascade's geometry volume the composition reads (binding 12).
+    pub(crate) fn fine_geometry(&self) -> &wgpu::Buffer {
+        &self.gv0
     }
 
     /// Records the composition: after `direct`'s frame, adds `ρ·E/π` per pixel to its HDR

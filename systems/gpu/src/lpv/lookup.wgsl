@@ -15,6 +15,7 @@ struct Grid {
     // Per cascade: origin cell xyz (as f32), cell size (m).
     cascades: array<vec4<f32>, 8>,
     // x: bit k set = cascade k holds light (an empty one adds exactly 0 and is not sampled).
+    // y: 1 = weight coarse cascades' corners by their visibility through `gv0`.
     lit: vec4<u32>,
 }
 
@@ -54,6 +55,9 @@ const PI: f32 = 3.14159265358979;
 // The irradiance before albedo per pixel (3 f32 at 3 i, lx): the shading's
 // direct E, to which compose adds the indirect E when view.sky.w = 1.
 @group(0) @binding(11) var<storage, read_write> surface_e: array<f32>;
+// The finest cascade's geometry volume (coefficient·M³ + (z·M + y)·M + x, M = N + 1, cell
+// centred on light-cell corner (x, y, z)): the visibility of coarse cells (below).
+@group(0) @binding(12) var<storage, read> gv0: array<f32>;
 
 fn finite(x: f32) -> bool {
     return (bitcast<u32>(x) & 0x7f800000u) != 0x7f800000u;
@@ -105,6 +109,87 @@ fn sample(k: u32, p: vec3<f32>) -> Sh3 {
     return o;
 }
 
+// Visibility of coarse cells, the mirror of `eyelight_lpv::visibility::Occluder::transmittance`:
+// the product over the distinct finest-GV cells met on K = max(1, ⌈‖Δu‖∞⌉) evenly spaced
+// samples from a (included) to c (excluded) of 1 − clamp(c₀·b₀ + |c₁·b⃗·ω|, 0, 1), with
+// ω = (c − a)/‖c − a‖; samples outside the volume block nothing.
+fn transmittance(a: vec3<f32>, c: vec3<f32>) -> f32 {
+    let ua = grid_coords(0u, a) + 0.5;
+    let d = grid_coords(0u, c) + 0.5 - ua;
+    let w = c - a;
+    let len = length(w);
+    if (!(finite3(ua) && finite3(d) && len > 0.0 && finite(len))) {
+        return 1.0;
+    }
+    let dir = w / len;
+    let y = vec4<f32>(SH_C0, -SH_C1 * dir.y, SH_C1 * dir.z, -SH_C1 * dir.x);
+    let ad = abs(d);
+    let steps = u32(max(ceil(max(max(ad.x, ad.y), ad.z)), 1.0));
+    let m = grid.info.x + 1u;
+    let mf = f32(m);
+    let plane = m * m * m;
+    var t = 1.0;
+    var prev = 0xffffffffu;
+    for (var i = 0u; i < steps; i++) {
+        let u = ua + d * (f32(i) / f32(steps));
+        if (!(min(min(u.x, u.y), u.z) >= 0.0 && max(max(u.x, u.y), u.z) < mf)) {
+            continue;
+        }
+        let f = vec3<u32>(floor(u));
+        let cell = (f.z * m + f.y) * m + f.x;
+        if (cell == prev) {
+            continue;
+        }
+        prev = cell;
+        let l1 = gv0[cell + plane] * y.y + gv0[cell + 2u * plane] * y.z + gv0[cell + 3u * plane] * y.w;
+        t *= 1.0 - clamp(gv0[cell] * y.x + abs(l1), 0.0, 1.0);
+        if (t == 0.0) {
+            break;
+        }
+    }
+    return t;
+}
+
+// `sample` with each corner's weight times its visibility from `start`, renormalised by the
+// visible weight (zeros below 1e-4, `MIN_VISIBLE_WEIGHT`): `eyelight_lpv::sample_visible`.
+fn sample_visible(k: u32, p: vec3<f32>, start: vec3<f32>) -> Sh3 {
+    var o = Sh3(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
+    let n = grid.info.x;
+    let u0 = grid_coords(k, p) - 0.5;
+    if (!finite3(u0)) {
+        return o;
+    }
+    let hi = f32(n - 1u);
+    let u = clamp(u0, vec3<f32>(0.0), vec3<f32>(hi));
+    let f0 = floor(u);
+    let i0 = min(vec3<u32>(f0), vec3<u32>(max(n, 2u) - 2u));
+    let fr = u - vec3<f32>(i0);
+    let base = k * n * n * n;
+    let c = grid.cascades[k];
+    var visible = 0.0;
+    for (var corner = 0u; corner < 8u; corner++) {
+        let d = vec3<u32>(corner & 1u, (corner >> 1u) & 1u, (corner >> 2u) & 1u);
+        var w = 1.0;
+        w *= select(1.0 - fr.x, fr.x, d.x == 1u);
+        w *= select(1.0 - fr.y, fr.y, d.y == 1u);
+        w *= select(1.0 - fr.z, fr.z, d.z == 1u);
+        let cell3 = min(i0 + d, vec3<u32>(n - 1u));
+        let centre = (c.xyz + vec3<f32>(cell3) + 0.5) * c.w;
+        w *= transmittance(start, centre);
+        visible += w;
+        let cell = (cell3.z * n + cell3.y) * n + cell3.x;
+        let b = 3u * (base + cell);
+        o.r = o.r + volumes[b] * w;
+        o.g = o.g + volumes[b + 1u] * w;
+        o.b = o.b + volumes[b + 2u] * w;
+    }
+    if (visible < 1e-4) {
+        return Sh3(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
+    }
+    let r = 1.0 / visible;
+    return Sh3(o.r * r, o.g * r, o.b * r);
+}
+
 fn sh_dot(a: vec4<f32>, b: vec4<f32>) -> f32 {
     return a.x * b.x + a.y * b.y + a.z * b.z + a.w * b.w;
 }
@@ -139,11 +224,34 @@ fn weight(k: u32, p: vec3<f32>) -> f32 {
     return clamp((inner + b - d) / b, 0.0, 1.0);
 }
 
-// Indirect irradiance per colour at p with unit normal n, lx.
-fn irradiance(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
-    var e = vec3<f32>(0.0);
+// The irradiance of cascade k at p with unit normal n from its interpolated SH `a`, lx,
+// dampened when asked (not weighted).
+fn cascade_e(k: u32, p: vec3<f32>, n: vec3<f32>, a: Sh3) -> vec3<f32> {
     let m = -n;
     let lobe = vec4<f32>(COSINE_LOBE_C0, -COSINE_LOBE_C1 * m.y, COSINE_LOBE_C1 * m.z, -COSINE_LOBE_C1 * m.x);
+    let s = grid.cascades[k].w;
+    let inv_area = 1.0 / (s * s);
+    var damp = 1.0;
+    if (grid.info.z == 1u) {
+        let h = n * (0.5 * s);
+        let front = incoming(k, p + h, n);
+        let back = incoming(k, p - h, n);
+        if (back > front) {
+            damp = front / back;
+        }
+    }
+    return vec3<f32>(
+        max(sh_dot(a.r, lobe), 0.0),
+        max(sh_dot(a.g, lobe), 0.0),
+        max(sh_dot(a.b, lobe), 0.0),
+    ) * inv_area * damp;
+}
+
+// Indirect irradiance per colour at p with unit normal n, lx; the cascades after the finest
+// looked up with the visibility of their corners when grid.lit.y = 1.
+fn irradiance(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
+    var e = vec3<f32>(0.0);
+    let start = p + n * grid.cascades[0].w;
     for (var k = 0u; k < grid.info.y; k++) {
         if (((grid.lit.x >> k) & 1u) == 0u) {
             continue;
@@ -152,24 +260,30 @@ fn irradiance(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
         if (w == 0.0) {
             continue;
         }
-        let s = grid.cascades[k].w;
-        let inv_area = 1.0 / (s * s);
-        let a = sample(k, p);
-        var damp = 1.0;
-        if (grid.info.z == 1u) {
-            let h = n * (0.5 * s);
-            let front = incoming(k, p + h, n);
-            let back = incoming(k, p - h, n);
-            if (back > front) {
-                damp = front / back;
-            }
+        var a: Sh3;
+        if (k > 0u && grid.lit.y == 1u) {
+            a = sample_visible(k, p, start);
+        } else {
+            a = sample(k, p);
         }
-        let ek = vec3<f32>(
-            max(sh_dot(a.r, lobe), 0.0),
-            max(sh_dot(a.g, lobe), 0.0),
-            max(sh_dot(a.b, lobe), 0.0),
-        ) * inv_area * damp;
-        e += w * ek;
+        e += w * cascade_e(k, p, n, a);
+    }
+    return e;
+}
+
+// `irradiance` without the visibility of coarse cells (the eye's estimate, whose CPU
+// specification `eye_irradiance` has no geometry volume).
+fn irradiance_plain(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
+    var e = vec3<f32>(0.0);
+    for (var k = 0u; k < grid.info.y; k++) {
+        if (((grid.lit.x >> k) & 1u) == 0u) {
+            continue;
+        }
+        let w = weight(k, p);
+        if (w == 0.0) {
+            continue;
+        }
+        e += w * cascade_e(k, p, n, sample(k, p));
     }
     return e;
 }
@@ -227,7 +341,7 @@ fn compose(@builtin(global_invocation_id) id: vec3<u32>) {
 // (Pacific Graphics 2013); the mirror of `eyelight_lpv::eye_irradiance`.
 @compute @workgroup_size(1, 1, 1)
 fn eye_lpv() {
-    let e = irradiance(view.eye.xyz, view.forward.xyz);
+    let e = irradiance_plain(view.eye.xyz, view.forward.xyz);
     out[0] = e.r;
     out[1] = e.g;
     out[2] = e.b;

@@ -453,6 +453,12 @@ impl LpvPropagationPass {
         self.cascades.get(cascade).map(|c| &c.gv)
     }
 
+    /// Whether cascade `cascade`'s geometry volume is in use and blocks anything (false for a
+    /// cascade that does not exist).
+    pub fn has_geometry(&self, cascade: usize) -> bool {
+        self.cascades.get(cascade).is_some_and(|c| c.has_geometry)
+    }
+
     /// Whether [`Self::encode`] applies the geometry volumes (set after the GPU injection
     /// wrote them; an all-zero volume blocks nothing and gives the same bits).
     pub fn set_geometry(&mut self, has_geometry: bool) {
