@@ -24,8 +24,7 @@
 //!    drop the light of the VPLs that the others hold.
 //! 5. **Visibility of coarse cells** ([`crate::visibility`]): in every cascade but the finest,
 //!    each corner's trilinear weight is multiplied by the transmittance of the finest
-//!    cascade's geometry volume from the receiver to the corner cell's centre and the weights
-//!    renormalised, so a coarse cell whose centre lies beyond a wall (the sunlit outside of a
+//!    cascade's geometry volume from the receiver to the corner cell's centre, so a coarse cell whose centre lies beyond a wall (the sunlit outside of a
 //!    room) does not light the room ([`indirect_irradiance_occluded`]; without a geometry
 //!    volume, or with `occlusion: false`, the plain trilinear lookup).
 
@@ -34,7 +33,7 @@ use glam::Vec3;
 use crate::error::LpvError;
 use crate::grid::Cascade;
 use crate::sh::{self, Sh4};
-use crate::visibility::{Occluder, MIN_VISIBLE_WEIGHT};
+use crate::visibility::Occluder;
 use crate::volume::{GeometryVolume, ShVolume};
 
 /// How to look up.
@@ -63,8 +62,8 @@ pub fn sample(cascade: &Cascade, volume: &ShVolume, p: Vec3) -> [Sh4; 3] {
 }
 
 /// [`sample`] with each corner's weight `w_c` multiplied by its visibility `T_c` from `from`
-/// (an [`Occluder`] and the receiver's start point, [`Occluder::start`]) and the sum divided by
-/// `Σ w_c·T_c` (zeros when that is below [`MIN_VISIBLE_WEIGHT`]); with `None`, [`sample`].
+/// (an [`Occluder`] and the receiver's start point, [`Occluder::start`]), not renormalised
+/// (see [`crate::visibility`]); with `None`, [`sample`].
 pub fn sample_visible(
     cascade: &Cascade,
     volume: &ShVolume,
@@ -86,7 +85,6 @@ pub fn sample_visible(
     ];
     let fr = [u.x - i0[0] as f32, u.y - i0[1] as f32, u.z - i0[2] as f32];
     let mut out = [[0.0f32; 4]; 3];
-    let mut visible = 0.0f32;
     for corner in 0..8usize {
         let d = [corner & 1, (corner >> 1) & 1, (corner >> 2) & 1];
         let mut w = 1.0f32;
@@ -97,19 +95,11 @@ pub fn sample_visible(
         }
         if let Some((occ, start)) = from {
             w *= occ.transmittance(start, cascade.cell_center(cell));
-            visible += w;
         }
         let idx = cascade.cell_index(cell);
         for (colour, o) in out.iter_mut().enumerate() {
             *o = sh::add(*o, sh::scale(volume.cell(colour, idx), w));
         }
-    }
-    if from.is_some() {
-        if visible < MIN_VISIBLE_WEIGHT {
-            return [[0.0; 4]; 3];
-        }
-        let r = 1.0 / visible;
-        out = out.map(|o| sh::scale(o, r));
     }
     out
 }

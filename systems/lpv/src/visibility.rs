@@ -11,7 +11,7 @@
 //! et al., "Dynamic Diffuse Global Illumination with Ray-Traced Irradiance Probes", JCGT 8(2),
 //! 2019, §4: probes behind a wall get no weight, the others are renormalised), with the
 //! geometry volume's fuzzy occlusion (Kaplanyan & Dachsbacher, I3D 2010, §5.3) in place of a
-//! ray cast:
+//! ray cast (but not renormalised, see below):
 //!
 //! ```text
 //! a = p + s₀·n                                  (start one finest cell off the surface, m)
@@ -23,9 +23,12 @@
 //!
 //! with `ω = (c − a)/‖c − a‖` and `b` the GV cell's blocking SH (the propagation's two-sided
 //! evaluation, `crate::propagate`). Samples outside the finest volume block nothing. The
-//! weights of the eight corners become `w_c·T_c / Σ w_c·T_c` (0 when the sum is below
-//! [`MIN_VISIBLE_WEIGHT`]: every corner lies behind geometry). In free space `T = 1` and the
-//! lookup is the plain trilinear one. A corner behind the receiver's own surface is behind
+//! weights of the eight corners become `w_c·T_c`. Renormalising them by `Σ w_c·T_c`, as DDGI
+//! does, was measured and is worse here: the visible corner cells of a coarse cascade inside a
+//! closed room hold light that leaked in through its propagation, and renormalising gives
+//! them the weight of the occluded ones (outside bench, `window_room_thin`, LPV against one
+//! bounce: 9.75 before, 10.88 renormalised, 6.07 not; docs/gi.md). In free space `T = 1` and
+//! the lookup is the plain trilinear one. A corner behind the receiver's own surface is behind
 //! that surface's GV cell, so the same test drops it (the receiver-side test).
 
 use glam::Vec3;
@@ -33,9 +36,6 @@ use glam::Vec3;
 use crate::grid::Cascade;
 use crate::sh;
 use crate::volume::GeometryVolume;
-
-/// Below this total visible weight a coarse lookup gives 0 (all eight corners occluded).
-pub const MIN_VISIBLE_WEIGHT: f32 = 1e-4;
 
 /// The finest cascade and its geometry volume, and where a receiver's paths start.
 #[derive(Debug, Clone, Copy)]

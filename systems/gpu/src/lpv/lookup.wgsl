@@ -150,8 +150,8 @@ fn transmittance(a: vec3<f32>, c: vec3<f32>) -> f32 {
     return t;
 }
 
-// `sample` with each corner's weight times its visibility from `start`, renormalised by the
-// visible weight (zeros below 1e-4, `MIN_VISIBLE_WEIGHT`): `eyelight_lpv::sample_visible`.
+// `sample` with each corner's weight times its visibility from `start` (not renormalised):
+// `eyelight_lpv::sample_visible`.
 fn sample_visible(k: u32, p: vec3<f32>, start: vec3<f32>) -> Sh3 {
     var o = Sh3(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
     let n = grid.info.x;
@@ -166,7 +166,6 @@ fn sample_visible(k: u32, p: vec3<f32>, start: vec3<f32>) -> Sh3 {
     let fr = u - vec3<f32>(i0);
     let base = k * n * n * n;
     let c = grid.cascades[k];
-    var visible = 0.0;
     for (var corner = 0u; corner < 8u; corner++) {
         let d = vec3<u32>(corner & 1u, (corner >> 1u) & 1u, (corner >> 2u) & 1u);
         var w = 1.0;
@@ -176,18 +175,13 @@ fn sample_visible(k: u32, p: vec3<f32>, start: vec3<f32>) -> Sh3 {
         let cell3 = min(i0 + d, vec3<u32>(n - 1u));
         let centre = (c.xyz + vec3<f32>(cell3) + 0.5) * c.w;
         w *= transmittance(start, centre);
-        visible += w;
         let cell = (cell3.z * n + cell3.y) * n + cell3.x;
         let b = 3u * (base + cell);
         o.r = o.r + volumes[b] * w;
         o.g = o.g + volumes[b + 1u] * w;
         o.b = o.b + volumes[b + 2u] * w;
     }
-    if (visible < 1e-4) {
-        return Sh3(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
-    }
-    let r = 1.0 / visible;
-    return Sh3(o.r * r, o.g * r, o.b * r);
+    return o;
 }
 
 fn sh_dot(a: vec4<f32>, b: vec4<f32>) -> f32 {
