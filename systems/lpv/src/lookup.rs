@@ -209,13 +209,12 @@ pub fn indirect_irradiance_occluded(
         )));
     }
     let mut out = [0.0f32; 3];
-    for (k, (c, v)) in cascades.iter().zip(volumes).enumerate() {
+    for (c, v) in cascades.iter().zip(volumes) {
         let w = c.weight(p);
         if w == 0.0 {
             continue;
         }
-        let occ = if k == 0 { None } else { occluder.as_ref() };
-        let e = cascade_irradiance_visible(c, v, p, n, options, occ);
+        let e = cascade_irradiance_visible(c, v, p, n, options, occluder.as_ref());
         for (o, e) in out.iter_mut().zip(e) {
             *o += w * e;
         }

@@ -209,7 +209,7 @@ impl LpvLookupPass {
             .filter(|&k| on(k))
             .fold(0, |m, k| m | 1 << k);
         self.active.store(mask, Ordering::Relaxed);
-        let occlusion = options.occlusion && self.count > 1 && lpv.has_geometry(0);
+        let occlusion = options.occlusion && lpv.has_geometry(0);
         self.occlusion.store(occlusion as u32, Ordering::Relaxed);
         if occlusion {
             let gv = lpv.geometry_buffer(0).ok_or_else(|| {

@@ -255,7 +255,7 @@ fn irradiance(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
             continue;
         }
         var a: Sh3;
-        if (k > 0u && grid.lit.y == 1u) {
+        if (grid.lit.y == 1u) {
             a = sample_visible(k, p, start);
         } else {
             a = sample(k, p);
