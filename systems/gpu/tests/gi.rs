@@ -471,7 +471,10 @@ fn lookup_matches_the_cpu_specification() {
         .unwrap();
     let lookup = LpvLookupPass::new(&ctx, 8, 3, 4, 4).unwrap();
     for dampen in [true, false] {
-        let options = LookupOptions { dampen, ..LookupOptions::default() };
+        let options = LookupOptions {
+            dampen,
+            ..LookupOptions::default()
+        };
         let mut enc = ctx.device.create_command_encoder(&Default::default());
         lookup
             .encode_volumes(&ctx, &mut enc, &lpv, &cascades, &options)
@@ -600,7 +603,7 @@ fn lookup_with_visibility_matches_the_cpu_specification() {
         points.len()
     );
     assert!(scale > 0.0);
-    assert!(changed > 200, "{changed} points changed by the visibility");
+    assert!(changed > 100, "{changed} points changed by the visibility");
     assert!(worst <= 1e-5 * scale, "lookup: {worst} > 1e-5 × {scale}");
 }
 
@@ -635,7 +638,10 @@ fn lookup_of_empty_cascades_is_skipped_exactly() {
             (p.into(), rng.unit().into())
         })
         .collect();
-    let look = LookupOptions { dampen: true, ..LookupOptions::default() };
+    let look = LookupOptions {
+        dampen: true,
+        ..LookupOptions::default()
+    };
     let run = |mask: Option<&[bool]>| {
         let mut enc = ctx.device.create_command_encoder(&Default::default());
         lpv.encode_active(&ctx, &mut enc, &options, mask).unwrap();

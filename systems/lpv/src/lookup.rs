@@ -182,8 +182,11 @@ pub fn indirect_irradiance_occluded(
     n: Vec3,
     options: &LookupOptions,
 ) -> Result<[f32; 3], LpvError> {
-    if fine_geometry.is_some_and(|g| cascades.first().is_none_or(|c| c.resolution != g.resolution()))
-    {
+    if fine_geometry.is_some_and(|g| {
+        cascades
+            .first()
+            .is_none_or(|c| c.resolution != g.resolution())
+    }) {
         return Err(LpvError::Mismatch(
             "indirect_irradiance_occluded: the geometry volume does not match the finest cascade"
                 .into(),

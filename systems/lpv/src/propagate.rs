@@ -37,9 +37,15 @@
 //! crate takes the larger of the two evaluations, which reconstructs it as
 //! `(A/s²)·(0.25 + 0.5·|n·ω|)`. L1 limits what a wall can block: a surface covering a whole
 //! face peaks at 0.75, so each crossing keeps at least a quarter of the light (the `occlusion`
-//! test measures 26 % behind a wall). There is no occlusion on the first iteration: the injected
-//! VPLs sit on the very surfaces the geometry volume holds, which would otherwise shadow
-//! their own light (§5.3).
+//! test measures 26 % behind a wall). The paper leaves the first iteration unoccluded, lest the
+//! injected VPLs be shadowed by the very surfaces they sit on (§5.3); this crate occludes every
+//! iteration. Its VPLs are injected half a cell along their normal ([`crate::inject_vpls`]),
+//! so a VPL's own surface lies in the geometry-volume plane of its cell's back face: its light
+//! leaving forward is not blocked by it, and light leaving sideways crosses faces that carry
+//! half of it (two of their four corner GV cells). An unoccluded first step, on the other hand,
+//! carries the light of every VPL next to a wall one whole cell through the wall: a cell of
+//! 0.5-2 m into a room (the outside bench's window rooms, LPV against one bounce: 6.07 → 4.81
+//! (thin walls) and 1.27 → 0.65 (thick) with the first step occluded; docs/gi.md).
 //!
 //! **Iterations.** `L₀` is the injected volume; `Lᵢ = step(Lᵢ₋₁)` in ping-pong buffers; the
 //! result is the accumulator `Σ_{i=0..N} Lᵢ` (the injected light included, so a surface also
@@ -97,8 +103,8 @@ pub struct PropagationOptions {
     pub iterations: u32,
     /// Clamp each face's source intensity at 0 (the paper's `max(0, ·)`); default true.
     pub clamp: bool,
-    /// Attenuate by the geometry volume's transmittance from the second step on; default
-    /// true. Without geometry volumes it does nothing.
+    /// Attenuate by the geometry volume's transmittance on every step (the first included,
+    /// module documentation); default true. Without geometry volumes it does nothing.
     pub occlusion: bool,
 }
 
@@ -855,7 +861,7 @@ pub fn propagate_step(
 
 /// Propagates every cascade's injected volume `options.iterations` times and returns the
 /// accumulated volumes `Σ_{i=0..N} Lᵢ`, finest first. `geometry`, when given, holds one
-/// geometry volume per cascade; occlusion applies from the second step on, and an empty
+/// geometry volume per cascade; occlusion applies on every step, and an empty
 /// geometry volume is skipped (it blocks nothing, so the result has the same bits). All
 /// cascades step together, in parallel over fixed (cascade, z-slab) tasks. A renderer that
 /// propagates every frame keeps a [`Propagator`] instead, which reuses its buffers.
@@ -950,7 +956,6 @@ impl Propagator {
             .zip(&active)
             .map(|(b, &on)| b.as_ref().filter(|_| on).map(|(_, t)| t))
             .collect();
-        let none: Vec<Option<&Transmittance>> = res.iter().map(|_| None).collect();
         for ((v, &n), (s, a)) in injected
             .iter()
             .zip(&res)
@@ -959,14 +964,13 @@ impl Propagator {
             pad_into(v.as_slice(), SH_PLANES, n, s);
             pad_into(v.as_slice(), SH_PLANES, n, a);
         }
-        for it in 0..options.iterations {
-            let b = if it == 0 { &none } else { &trans };
+        for _ in 0..options.iterations {
             step_all(
                 &res,
                 &self.src,
                 &mut self.dst,
                 Some(&mut self.acc),
-                b,
+                &trans,
                 options.clamp,
             );
             std::mem::swap(&mut self.src, &mut self.dst);

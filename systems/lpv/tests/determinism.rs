@@ -66,8 +66,10 @@ fn the_volumes_match_the_committed_digest() {
 /// contraction and no transcendental on this path, so any conforming platform gives it.
 /// Re-minted when the cascade blending moved from the snapped grid's border to the camera
 /// itself (VPLs are now shared between two cascades over a band) and the blocking potential
-/// got its gain 4/3 (`BLOCKING_GAIN`); 0xcc77_e753_1ac9_3584 before.
-const GOLDEN: u64 = 0x2e8c_91f4_d2e8_7b49;
+/// got its gain 4/3 (`BLOCKING_GAIN`); 0xcc77_e753_1ac9_3584 before. Re-minted when the
+/// propagation's first step became occluded too (`eyelight_lpv::propagate`);
+/// 0x2e8c_91f4_d2e8_7b49 before.
+const GOLDEN: u64 = 0x875f_6160_1b91_43e4;
 
 #[test]
 fn a_reused_propagator_gives_the_bits_of_a_fresh_propagation() {

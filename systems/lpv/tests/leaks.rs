@@ -177,7 +177,10 @@ fn inside_and_outside(lpv: &Lpv, options: &LookupOptions) -> (f64, f64) {
         for j in 0..7 {
             let (x, z) = (-1.5 + 0.5 * i as f32, -1.5 + 0.5 * j as f32);
             for y in [0.3f32, 1.0, 2.0] {
-                inside += luminance(lpv.irradiance(Vec3::new(x, y, z), Vec3::Y, options).unwrap());
+                inside += luminance(
+                    lpv.irradiance(Vec3::new(x, y, z), Vec3::Y, options)
+                        .unwrap(),
+                );
             }
         }
     }
@@ -253,6 +256,7 @@ fn a_sunlit_lawn_does_not_light_the_closed_room_through_the_coarse_cascades() {
         in1 / out1
     );
     assert!(out1 > 0.0 && out0 > 0.0);
-    // Plain trilinear: 0.102 (the leak this bounds); visibility-weighted: 0.077.
-    assert!(in1 / out1 <= 0.09, "leak {:.4}", in1 / out1);
+    // Before the first propagation step was occluded and without the visibility: 0.102 (the
+    // leak this bounds); first step occluded, plain trilinear: 0.054; both: 0.036.
+    assert!(in1 / out1 <= 0.05, "leak {:.4}", in1 / out1);
 }

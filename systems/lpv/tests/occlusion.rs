@@ -1,5 +1,5 @@
-//! The geometry volume and its use (Kaplanyan & Dachsbacher, I3D 2010, §5.3-5.4): no
-//! occlusion on the first step; a wall of blocking surfels attenuates the light that crosses
+//! The geometry volume and its use (Kaplanyan & Dachsbacher, I3D 2010, §5.3-5.4): occlusion
+//! on the first step too, which a VPL's own surface does not darken; a wall of blocking surfels attenuates the light that crosses
 //! it, by the same factor from either side (the crate's two-sided evaluation, see
 //! `propagate`); an empty geometry volume changes no bit; views merge without counting a
 //! surface twice (the rule of `inject_geometry`); and the lookup's dampening removes light that
@@ -11,8 +11,8 @@
 //! (`eyelight_lpv::inject::BLOCKING_GAIN`) brings the peak to 1 (the test prints the share).
 
 use eyelight_lpv::{
-    inject_flux_sources, inject_geometry, lookup, propagate, sh, Cascade, FluxSource,
-    GeometryVolume, LookupOptions, LpvConfig, PropagationOptions, ShVolume, Surfel,
+    inject_flux_sources, inject_geometry, inject_vpls, lookup, propagate, sh, Cascade, FluxSource,
+    GeometryVolume, LookupOptions, LpvConfig, PropagationOptions, RsmTexel, ShVolume, Surfel,
 };
 use glam::Vec3;
 
@@ -62,31 +62,66 @@ fn source_at(c: &Cascade, p: [f32; 3]) -> Vec<ShVolume> {
 }
 
 fn irradiance(c: &Cascade, v: &ShVolume, p: Vec3, n: Vec3) -> f32 {
-    lookup::cascade_irradiance(c, v, p, n, &LookupOptions { dampen: false, ..LookupOptions::default() })[0]
+    lookup::cascade_irradiance(
+        c,
+        v,
+        p,
+        n,
+        &LookupOptions {
+            dampen: false,
+            ..LookupOptions::default()
+        },
+    )[0]
 }
 
 #[test]
-fn the_first_step_is_not_occluded() {
+fn the_first_step_is_occluded_but_not_by_a_vpls_own_surface() {
     let c = cascade();
     let (gv, _) = inject_geometry(&c, &[&wall()]);
-    let v = source_at(&c, [7.5, 8.5, 8.5]);
-    let with = |it: u32, g: Option<&[GeometryVolume]>| {
+    let g = std::slice::from_ref(&gv);
+    let step = |v: &[ShVolume], g: Option<&[GeometryVolume]>| {
         propagate(
-            &v,
+            v,
             g,
             &PropagationOptions {
-                iterations: it,
+                iterations: 1,
                 ..Default::default()
             },
         )
         .unwrap()
     };
-    let g = std::slice::from_ref(&gv);
-    assert_eq!(with(1, Some(g)), with(1, None));
-    let two_free = with(2, None);
-    let two_wall = with(2, Some(g));
-    assert_ne!(two_free, two_wall);
-    assert!(two_wall[0].total_flux()[0] < two_free[0].total_flux()[0]);
+    let a0 = |v: &ShVolume, cell: [u32; 3]| v.cell(0, c.cell_index(cell))[0];
+    // A source in the cell before the wall (x = 8): one step carries light into the cell
+    // beyond only through the wall, which now blocks it (the paper's unoccluded first step
+    // carried a whole cell's worth through every wall).
+    let v = source_at(&c, [7.5, 8.5, 8.5]);
+    let (free, walled) = (step(&v, None), step(&v, Some(g)));
+    let through = a0(&walled[0], [8, 8, 8]) / a0(&free[0], [8, 8, 8]);
+    // A VPL on the wall's −x face, injected half a cell along its normal into cell 7: its
+    // own surface lies in the plane of that cell's back face, so its forward light (cell 6)
+    // is not blocked at all and its total is barely touched.
+    let mut vpl = vec![ShVolume::new(N)];
+    inject_vpls(
+        std::slice::from_ref(&c),
+        &mut vpl,
+        &[RsmTexel {
+            position: [8.0, 8.5, 8.5],
+            normal: [-1.0, 0.0, 0.0],
+            flux: [100.0; 3],
+            area: 1.0,
+        }],
+    )
+    .unwrap();
+    let (vfree, vwalled) = (step(&vpl, None), step(&vpl, Some(g)));
+    let forward = a0(&vwalled[0], [6, 8, 8]) / a0(&vfree[0], [6, 8, 8]);
+    let total = vwalled[0].total_flux()[0] / vfree[0].total_flux()[0];
+    println!(
+        "first step: through the wall {through:.4} of free space; a VPL on the wall: forward \
+         {forward:.6}, total {total:.4}"
+    );
+    assert!(through < 0.1, "{through}");
+    assert_eq!(forward, 1.0);
+    assert!(total > 0.9, "{total}");
 }
 
 #[test]
@@ -171,7 +206,16 @@ fn light_reaching_a_surface_from_behind_is_dampened() {
     }
     let lit = propagate(&v, None, &PropagationOptions::default()).unwrap();
     let p = Vec3::new(8.0, 8.5, 8.5);
-    let raw = lookup::cascade_irradiance(&c, &lit[0], p, Vec3::X, &LookupOptions { dampen: false, ..LookupOptions::default() });
+    let raw = lookup::cascade_irradiance(
+        &c,
+        &lit[0],
+        p,
+        Vec3::X,
+        &LookupOptions {
+            dampen: false,
+            ..LookupOptions::default()
+        },
+    );
     let damped = lookup::cascade_irradiance(&c, &lit[0], p, Vec3::X, &LookupOptions::default());
     println!(
         "leak through the surface: {:.4} lx raw, {:.4} lx dampened",

@@ -60,7 +60,10 @@ fn ratio(lpv: &Lpv, dir: Vec3, k: u32) -> (f64, f32) {
     let p = src + dir * k as f32;
     let r = (dir * k as f32).length() as f64;
     let n = -dir.normalize();
-    let options = LookupOptions { dampen: false, ..LookupOptions::default() };
+    let options = LookupOptions {
+        dampen: false,
+        ..LookupOptions::default()
+    };
     let e = lpv.irradiance(p, n, &options).expect("matching")[0] as f64;
     let truth = FLUX as f64 / (4.0 * PI * r * r);
     let damp = lookup::dampening(&lpv.cascades[0], &lpv.volumes[0], p, n);
@@ -117,10 +120,24 @@ fn irradiance_falls_with_distance_and_is_not_dampened_facing_the_light() {
             let p = Vec3::splat(0.5) + d * k as f32;
             let n = -d.normalize();
             let e = lpv
-                .irradiance(p, n, &LookupOptions { dampen: false, ..LookupOptions::default() })
+                .irradiance(
+                    p,
+                    n,
+                    &LookupOptions {
+                        dampen: false,
+                        ..LookupOptions::default()
+                    },
+                )
                 .unwrap()[0];
             let damped = lpv
-                .irradiance(p, n, &LookupOptions { dampen: true, ..LookupOptions::default() })
+                .irradiance(
+                    p,
+                    n,
+                    &LookupOptions {
+                        dampen: true,
+                        ..LookupOptions::default()
+                    },
+                )
                 .unwrap()[0];
             assert!(e < last, "{d:?} k {k}: {e} after {last}");
             assert_eq!(

@@ -7,7 +7,7 @@
 //! (`propagate.wgsl`): one invocation per destination cell reads its six axial neighbours in
 //! the fixed order `+x, −x, +y, −y, +z, −z` through five faces each (`Δω_front = 0.4006697`
 //! sr, `Δω_side = 0.4234314` sr), clamps each face's source intensity at 0 when asked, and from
-//! the second step on attenuates it by the face transmittance
+//! on every step (the first included) attenuates it by the face transmittance
 //! `1 − clamp(c₀·b₀ + |c₁·g_b·ω_f|, 0, 1)` of the geometry volume interpolated at the shared
 //! face. No atomics: reruns on one adapter give the same bits.
 //!
@@ -120,7 +120,7 @@ struct Cascade {
     gv: wgpu::Buffer,
     params_first: wgpu::Buffer,
     params_rest: wgpu::Buffer,
-    /// Bind groups: first step (injected copy → pong, no occlusion), later steps pong → ping
+    /// Bind groups: first step (injected copy → pong), later steps pong → ping
     /// and ping → pong.
     first: wgpu::BindGroup,
     from_pong: wgpu::BindGroup,
@@ -324,7 +324,7 @@ impl LpvPropagationPass {
 
     /// Records the propagation of every cascade's uploaded volume into `enc`: the injected
     /// volume is copied into the first ping-pong buffer and the accumulator, then
-    /// `options.iterations` steps run per cascade (occlusion from the second step on, when
+    /// `options.iterations` steps run per cascade (occlusion on every step, when
     /// `options.occlusion` and the cascade's geometry volume blocks anything). The
     /// accumulated volumes are then in [`Self::accumulator`]. Errors on an iteration count
     /// outside `0..=64`.
@@ -366,9 +366,9 @@ impl LpvPropagationPass {
                 occlusion: occlusion as u32,
                 _pad: 0,
             };
-            ctx.queue
-                .write_buffer(&c.params_first, 0, bytemuck::bytes_of(&params(false)));
             let occ = options.occlusion && c.has_geometry;
+            ctx.queue
+                .write_buffer(&c.params_first, 0, bytemuck::bytes_of(&params(occ)));
             ctx.queue
                 .write_buffer(&c.params_rest, 0, bytemuck::bytes_of(&params(occ)));
             let bytes = c.injected.size();
@@ -383,8 +383,8 @@ impl LpvPropagationPass {
             timestamp_writes: None,
         });
         // The face transmittances, once per propagation, for the cascades whose later steps
-        // are occluded (they read them from the second step on).
-        if options.occlusion && options.iterations > 1 {
+        // are occluded (every step reads them, the first included: eyelight_lpv::propagate).
+        if options.occlusion && options.iterations > 0 {
             pass.set_pipeline(&self.transmit_pipeline);
             for (k, c) in self.cascades.iter().enumerate() {
                 if on(k) && c.has_geometry {

@@ -25,7 +25,7 @@ struct Params {
     n: u32,
     // 1: clamp each face's source intensity at 0 (the paper's max(0, ·)).
     clamp: u32,
-    // 1: attenuate by the geometry volume's face transmittance (never on the first step).
+    // 1: attenuate by the geometry volume's face transmittance (every step, the first included).
     occlusion: u32,
     _pad: u32,
 }
