@@ -16,8 +16,9 @@
 //! ```text
 //! a = p + s₀·n                                  (start one finest cell off the surface, m)
 //! u(t) = g₀(a) + t·(g₀(c) − g₀(a)) + ½,         g₀(x) = x/s₀ − origin₀  (GV coordinates)
-//! K = max(1, ⌈‖g₀(c) − g₀(a)‖∞⌉) samples, t = i/K, i = 0..K−1 (at most one GV cell apart
-//!     along each axis, so an axis-aligned wall's one-cell slab is never stepped over)
+//! K = max(1, ⌈2·‖g₀(c) − g₀(a)‖∞⌉) samples, t = i/K, i = 0..K−1 (at most half a GV cell
+//!     apart along each axis, so an axis-aligned wall's one-cell slab that the path crosses by
+//!     half a cell or more is never stepped over; one cell apart measured worse, below)
 //! T(p, c) = Π over the distinct GV cells ⌊u(t)⌋ inside the volume of (1 − clamp(c₀·b₀ + |c₁·b⃗·ω|, 0, 1))
 //! ```
 //!
@@ -27,7 +28,8 @@
 //! does, was measured and is worse here: the visible corner cells of a coarse cascade inside a
 //! closed room hold light that leaked in through its propagation, and renormalising gives
 //! them the weight of the occluded ones (outside bench, `window_room_thin`, LPV against one
-//! bounce: 9.75 before, 10.88 renormalised, 6.07 not; docs/gi.md). In free space `T = 1` and
+//! bounce: 9.75 before, 10.88 renormalised, 6.07 not, with samples one GV cell apart; half
+//! a cell apart, and the propagation's first step occluded: 4.21; docs/gi.md). In free space `T = 1` and
 //! the lookup is the plain trilinear one. A corner behind the receiver's own surface is behind
 //! that surface's GV cell, so the same test drops it (the receiver-side test).
 
@@ -64,7 +66,7 @@ impl Occluder<'_> {
         }
         let dir = w / len;
         let y = sh::basis(dir);
-        let steps = d.abs().max_element().ceil().max(1.0) as u32;
+        let steps = (2.0 * d.abs().max_element()).ceil().max(1.0) as u32;
         let m = (self.gv.resolution() + 1) as f32;
         let mut t = 1.0f32;
         let mut prev = usize::MAX;

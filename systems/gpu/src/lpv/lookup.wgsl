@@ -110,7 +110,7 @@ fn sample(k: u32, p: vec3<f32>) -> Sh3 {
 }
 
 // Visibility of coarse cells, the mirror of `eyelight_lpv::visibility::Occluder::transmittance`:
-// the product over the distinct finest-GV cells met on K = max(1, ⌈‖Δu‖∞⌉) evenly spaced
+// the product over the distinct finest-GV cells met on K = max(1, ⌈2‖Δu‖∞⌉) evenly spaced
 // samples from a (included) to c (excluded) of 1 − clamp(c₀·b₀ + |c₁·b⃗·ω|, 0, 1), with
 // ω = (c − a)/‖c − a‖; samples outside the volume block nothing.
 fn transmittance(a: vec3<f32>, c: vec3<f32>) -> f32 {
@@ -124,7 +124,7 @@ fn transmittance(a: vec3<f32>, c: vec3<f32>) -> f32 {
     let dir = w / len;
     let y = vec4<f32>(SH_C0, -SH_C1 * dir.y, SH_C1 * dir.z, -SH_C1 * dir.x);
     let ad = abs(d);
-    let steps = u32(max(ceil(max(max(ad.x, ad.y), ad.z)), 1.0));
+    let steps = u32(max(ceil(2.0 * max(max(ad.x, ad.y), ad.z)), 1.0));
     let m = grid.info.x + 1u;
     let mf = f32(m);
     let plane = m * m * m;
