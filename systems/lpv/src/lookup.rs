@@ -22,10 +22,9 @@
 //!    ([`Cascade::weight`]: 1 inside, fading to 0 over `blend_cells` at the border, where a
 //!    cascade's light would otherwise stop at a hard edge). Selecting one cascade instead would
 //!    drop the light of the VPLs that the others hold.
-//! 5. **Visibility of coarse cells** ([`crate::visibility`]): in every cascade but the finest,
-//!    each corner's trilinear weight is multiplied by the transmittance of the finest
-//!    cascade's geometry volume from the receiver to the corner cell's centre, so a coarse cell whose centre lies beyond a wall (the sunlit outside of a
-//!    room) does not light the room ([`indirect_irradiance_occluded`]; without a geometry
+//! 5. **Visibility of the corner cells** ([`crate::visibility`]): in every cascade, each corner's trilinear weight is multiplied by the transmittance of the finest
+//!    cascade's geometry volume from the receiver to the corner cell's centre, so a cell
+//!    whose centre lies beyond a wall (the sunlit outside of a room) does not light the room ([`indirect_irradiance_occluded`]; without a geometry
 //!    volume, or with `occlusion: false`, the plain trilinear lookup).
 
 use glam::Vec3;
@@ -41,7 +40,7 @@ use crate::volume::{GeometryVolume, ShVolume};
 pub struct LookupOptions {
     /// Dampen light bleeding through thin geometry (module documentation, step 3); default true.
     pub dampen: bool,
-    /// Weight coarse cascades' corner cells by their visibility through the finest cascade's
+    /// Weight every cascade's corner cells by their visibility through the finest cascade's
     /// geometry volume (module documentation, step 5); default true.
     pub occlusion: bool,
 }
@@ -171,7 +170,7 @@ pub fn indirect_irradiance(
 }
 
 /// [`indirect_irradiance`] with `fine_geometry`, the finest cascade's geometry volume: with it
-/// and `options.occlusion`, every cascade but the finest is looked up with its corner cells
+/// and `options.occlusion`, every cascade is looked up with its corner cells
 /// weighted by their visibility through it (module documentation, step 5). Errors when
 /// `volumes` do not match `cascades` or the geometry volume does not match the finest cascade.
 pub fn indirect_irradiance_occluded(

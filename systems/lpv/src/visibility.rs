@@ -14,7 +14,7 @@
 //! ray cast (but not renormalised, see below):
 //!
 //! ```text
-//! a = p + s₀·n                                  (start one finest cell off the surface, m)
+//! a = p + ½·s₀·n                                (start half a finest cell off the surface, m)
 //! u(t) = g₀(a) + t·(g₀(c) − g₀(a)) + ½,         g₀(x) = x/s₀ − origin₀  (GV coordinates)
 //! K = max(1, ⌈2·‖g₀(c) − g₀(a)‖∞⌉) samples, t = i/K, i = 0..K−1 (at most half a GV cell
 //!     apart along each axis, so an axis-aligned wall's one-cell slab that the path crosses by
@@ -29,9 +29,11 @@
 //! closed room hold light that leaked in through its propagation, and renormalising gives
 //! them the weight of the occluded ones (outside bench, `window_room_thin`, LPV against one
 //! bounce: 9.75 before, 10.88 renormalised, 6.07 not, with samples one GV cell apart; half
-//! a cell apart, and the propagation's first step occluded: 4.21; docs/gi.md). In free space `T = 1` and
-//! the lookup is the plain trilinear one. A corner behind the receiver's own surface is behind
-//! that surface's GV cell, so the same test drops it (the receiver-side test).
+//! a cell apart and the propagation's first step occluded: 4.21; docs/gi.md). In free space
+//! `T = 1` and the lookup is the plain trilinear one. A corner behind the receiver's own
+//! surface lies beyond that surface's GV cell, so the same test drops it (the receiver-side
+//! test). The lookup applies it to every cascade, the finest included (whose corners beyond a
+//! zero-thickness wall hold the light of the other side).
 
 use glam::Vec3;
 
@@ -49,9 +51,12 @@ pub struct Occluder<'a> {
 }
 
 impl Occluder<'_> {
-    /// The start of the receiver's paths: `p + s₀·n` (m).
+    /// The start of the receiver's paths: `p + ½·s₀·n` (m). Measured on the outside bench
+    /// (LPV against one bounce, thin / thick window room / two rooms and a door): `s₀` 4.21 /
+    /// 0.648 / 0.758, `½·s₀` 3.49 / 0.591 / 0.755, `¼·s₀` 3.39 / 0.594 / 0.788, `0` 3.40 /
+    /// 0.593 / 0.784; `½·s₀` hurts the scene with an opening least.
     pub fn start(&self, p: Vec3, n: Vec3) -> Vec3 {
-        p + n * self.fine.cell_size
+        p + n * (0.5 * self.fine.cell_size)
     }
 
     /// The transmittance `T(a, c)` of the module documentation, in [0, 1], from the start

@@ -58,7 +58,7 @@ pub struct LpvLookupPass {
     /// Bit k: cascade k is looked up (set by [`Self::encode_volumes_active`]).
     active: AtomicU32,
     /// A copy of the finest cascade's geometry volume (`4·(N+1)³` f32), for the visibility of
-    /// coarse cells (`lookup.wgsl`, `eyelight_lpv::visibility`).
+    /// the corner cells (`lookup.wgsl`, `eyelight_lpv::visibility`).
     gv0: wgpu::Buffer,
     /// 1: the copy holds geometry and the visibility is on (set by [`Self::encode_volumes_active`]).
     occlusion: AtomicU32,

@@ -15,7 +15,7 @@ struct Grid {
     // Per cascade: origin cell xyz (as f32), cell size (m).
     cascades: array<vec4<f32>, 8>,
     // x: bit k set = cascade k holds light (an empty one adds exactly 0 and is not sampled).
-    // y: 1 = weight coarse cascades' corners by their visibility through `gv0`.
+    // y: 1 = weight every cascade's corners by their visibility through `gv0`.
     lit: vec4<u32>,
 }
 
@@ -56,7 +56,7 @@ const PI: f32 = 3.14159265358979;
 // direct E, to which compose adds the indirect E when view.sky.w = 1.
 @group(0) @binding(11) var<storage, read_write> surface_e: array<f32>;
 // The finest cascade's geometry volume (coefficient·M³ + (z·M + y)·M + x, M = N + 1, cell
-// centred on light-cell corner (x, y, z)): the visibility of coarse cells (below).
+// centred on light-cell corner (x, y, z)): the visibility of the corner cells (below).
 @group(0) @binding(12) var<storage, read> gv0: array<f32>;
 
 fn finite(x: f32) -> bool {
@@ -109,7 +109,7 @@ fn sample(k: u32, p: vec3<f32>) -> Sh3 {
     return o;
 }
 
-// Visibility of coarse cells, the mirror of `eyelight_lpv::visibility::Occluder::transmittance`:
+// Visibility of a corner cell, the mirror of `eyelight_lpv::visibility::Occluder::transmittance`:
 // the product over the distinct finest-GV cells met on K = max(1, ⌈2‖Δu‖∞⌉) evenly spaced
 // samples from a (included) to c (excluded) of 1 − clamp(c₀·b₀ + |c₁·b⃗·ω|, 0, 1), with
 // ω = (c − a)/‖c − a‖; samples outside the volume block nothing.
@@ -241,11 +241,11 @@ fn cascade_e(k: u32, p: vec3<f32>, n: vec3<f32>, a: Sh3) -> vec3<f32> {
     ) * inv_area * damp;
 }
 
-// Indirect irradiance per colour at p with unit normal n, lx; the cascades after the finest
-// looked up with the visibility of their corners when grid.lit.y = 1.
+// Indirect irradiance per colour at p with unit normal n, lx; every cascade looked up with the
+// visibility of its corners from p + ½ s₀ n (`Occluder::start`) when grid.lit.y = 1.
 fn irradiance(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
     var e = vec3<f32>(0.0);
-    let start = p + n * grid.cascades[0].w;
+    let start = p + n * (0.5 * grid.cascades[0].w);
     for (var k = 0u; k < grid.info.y; k++) {
         if (((grid.lit.x >> k) & 1u) == 0u) {
             continue;
@@ -265,7 +265,7 @@ fn irradiance(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
     return e;
 }
 
-// `irradiance` without the visibility of coarse cells (the eye's estimate, whose CPU
+// `irradiance` without the visibility of the corner cells (the eye's estimate, whose CPU
 // specification `eye_irradiance` has no geometry volume).
 fn irradiance_plain(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
     var e = vec3<f32>(0.0);
