@@ -22,10 +22,12 @@
 //!    ([`Cascade::weight`]: 1 inside, fading to 0 over `blend_cells` at the border, where a
 //!    cascade's light would otherwise stop at a hard edge). Selecting one cascade instead would
 //!    drop the light of the VPLs that the others hold.
-//! 5. **Visibility of the corner cells** ([`crate::visibility`]): in every cascade, each corner's trilinear weight is multiplied by the transmittance of the finest
-//!    cascade's geometry volume from the receiver to the corner cell's centre, so a cell
-//!    whose centre lies beyond a wall (the sunlit outside of a room) does not light the room ([`indirect_irradiance_occluded`]; without a geometry
-//!    volume, or with `occlusion: false`, the plain trilinear lookup).
+//! 5. **Visibility of the corner cells** ([`crate::visibility`]): in every cascade, each
+//!    corner's trilinear weight is multiplied by the transmittance of the finest cascade's
+//!    geometry volume from the receiver to the corner cell's centre, so a cell whose centre
+//!    lies beyond a wall (the sunlit outside of a room) does not light the room
+//!    ([`indirect_irradiance_occluded`]; without a geometry volume, or with
+//!    `occlusion: false`, the plain trilinear lookup).
 
 use glam::Vec3;
 

@@ -60,7 +60,8 @@ pub struct LpvLookupPass {
     /// A copy of the finest cascade's geometry volume (`4·(N+1)³` f32), for the visibility of
     /// the corner cells (`lookup.wgsl`, `eyelight_lpv::visibility`).
     gv0: wgpu::Buffer,
-    /// 1: the copy holds geometry and the visibility is on (set by [`Self::encode_volumes_active`]).
+    /// 1: the copy holds geometry and the visibility is on (set by
+    /// [`Self::encode_volumes_active`]).
     occlusion: AtomicU32,
 }
 
