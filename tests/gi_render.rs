@@ -23,7 +23,13 @@
 //!   volume from the scene's surface samples (was the RSMs and the camera G-buffer), the
 //!   cascade blending centred on the camera, and the blocking gain 4/3. The cloister's
 //!   re-minted on 2026-12-25, when directional lights got cascaded shadow maps (its sun's
-//!   shadows are sharper; the other scenes' frames did not change).
+//!   shadows are sharper; the other scenes' frames did not change). All re-minted on
+//!   2026-12-25 when the lookup weighted its corner cells by their visibility through the
+//!   finest geometry volume and the propagation's first step became occluded (docs/gi.md,
+//!   "Light through walls thinner than a cell"; RMS of log luminance against the old goldens
+//!   0.06 (cloister) to 0.60 (cornell), most of it in pixels lit only indirectly; against the
+//!   path tracer's one bounce, 80×60, 16 spp, the Cornell box's block error went 0.337 → 0.328
+//!   and the atrium's 0.265 → 0.286).
 
 use std::path::{Path, PathBuf};
 
