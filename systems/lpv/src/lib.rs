@@ -10,7 +10,9 @@
 //!    sources into one cascade each; [`inject_geometry`] builds each cascade's geometry volume
 //!    from the RSMs and the camera's G-buffer ([`inject`]).
 //! 3. [`propagate()`] runs the iterations and returns the accumulated volumes ([`mod@propagate`]).
-//! 4. [`indirect_irradiance`] reads the irradiance at a surface point ([`lookup`]).
+//! 4. [`indirect_irradiance`] reads the irradiance at a surface point ([`lookup`]); with the
+//!    finest geometry volume, [`indirect_irradiance_occluded`] weights the cells it reads by
+//!    their visibility ([`visibility`]), as [`Lpv::irradiance`] does.
 //!
 //! [`Lpv::build`] does all four for plain inputs. Everything is deterministic and the same bits
 //! for any thread count (rayon over fixed z-slabs of a gather, sums in input order), and uses
