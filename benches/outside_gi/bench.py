@@ -25,11 +25,19 @@ defaults (`--indirect` beside it), then prints:
 traced references per configuration), which these scenes do not have: it
 is not run here.
 
+With `--motion`, a second table instead: per scene, the mean relative change
+of the indirect term's luminance, sum |I1 - I0| / sum I0 over the pixels, when
+the camera moves 1 mm and 1 cm sideways (along its own x axis; the scene is
+rewritten with the moved camera node): the stability the LPV promises while
+the camera walks (1 mm is far below a pixel, so each pixel keeps its surface
+point, but for the pixels on edges), beside the same change of the direct term
+(`--gi off`): the part that is the picture's own shift, not the LPV's.
+
 With `--montage FILE.png`, one row per scene: Mitsuba full, eyelight LPV,
 Mitsuba's one-bounce indirect (one - direct), eyelight's indirect term, one
 exposure per row (the 95th percentile of Mitsuba full), sRGB.
 
-Usage: python3 benches/outside_gi/bench.py [--bin PATH] [--only NAME] [--montage FILE.png]
+Usage: python3 benches/outside_gi/bench.py [--bin PATH] [--only NAME] [--montage FILE.png] [--motion]
        [--lpv-args "--lpv-cell-size 0.125 ..."]
 (PATH: an eyelight binary, default target/release/eyelight, else
 target/debug/eyelight). Needs `pip install mitsuba numpy` to read EXRs.
@@ -102,12 +110,57 @@ def render(binary, scene, out, size, extra):
             float(cell.group(1)) if cell else float("nan"))
 
 
+def moved_scene(scene, out, metres):
+    """`scene` (a .gltf with embedded buffers) with its camera node moved `metres` along the
+    camera's own x axis, written to `out`."""
+    import json
+
+    with open(scene) as f:
+        g = json.load(f)
+    for node in g["nodes"]:
+        if "camera" in node:
+            m = node["matrix"]
+            for i in range(3):
+                m[12 + i] += metres * m[i]
+    with open(out, "w") as f:
+        json.dump(g, f)
+
+
+def motion(binary, a):
+    print("| scene | indirect, 1 mm | indirect, 1 cm | direct (image shift), 1 mm | direct (image shift), 1 cm |")
+    print("|---|---:|---:|---:|---:|")
+    ref = os.path.join(HERE, "reference")
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in scenes.SCENES:
+            if a.only and name != a.only:
+                continue
+            scene = os.path.join(HERE, "scenes", name + ".gltf")
+            rd = read(os.path.join(ref, "%s_direct.exr" % name))
+            size = "%dx%d" % (rd.shape[1], rd.shape[0])
+            frames, direct = [], []
+            for d in (0.0, 0.001, 0.01):
+                moved = os.path.join(tmp, "%s_%g.gltf" % (name, d))
+                moved_scene(scene, moved, d)
+                out, ind = os.path.join(tmp, "f.exr"), os.path.join(tmp, "%s_%g_ind.exr" % (name, d))
+                render(binary, moved, out, size, ["--indirect", ind] + a.lpv_args.split())
+                frames.append(read(ind))
+                render(binary, moved, out, size, ["--gi", "off"])
+                direct.append(read(out))
+
+            def change(f, k):
+                return 100 * np.abs(f[k] - f[0]).sum() / max(f[0].sum(), 1e-30)
+
+            print("| %s | %.2f %% | %.2f %% | %.2f %% | %.2f %% |" % (
+                name, change(frames, 1), change(frames, 2), change(direct, 1), change(direct, 2)), flush=True)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--bin", default=None)
     ap.add_argument("--only", default=None)
     ap.add_argument("--montage", default=None)
     ap.add_argument("--lpv-args", default="", help="extra `eyelight render` options for the LPV frame")
+    ap.add_argument("--motion", action="store_true", help="the camera-move stability table instead")
     a = ap.parse_args()
     rows = []
     binary = a.bin
@@ -119,6 +172,9 @@ def main():
                 break
     if binary is None:
         sys.exit("bench: no eyelight binary: cargo build --release first, or --bin PATH")
+    if a.motion:
+        motion(binary, a)
+        return
     print("| scene | scale | direct (lit blocks) | no GI vs one | LPV vs one | no GI vs full | LPV vs full "
           "| lit-dark, direct | lit-dark, LPV vs full | finest cell (m) | VPLs | LPV frame (ms) |")
     print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")

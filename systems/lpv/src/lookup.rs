@@ -86,6 +86,7 @@ pub fn sample_visible(
     ];
     let fr = [u.x - i0[0] as f32, u.y - i0[1] as f32, u.z - i0[2] as f32];
     let mut out = [[0.0f32; 4]; 3];
+    let steps = from.map_or(0, |(occ, _)| occ.samples(cascade.cell_size));
     for corner in 0..8usize {
         let d = [corner & 1, (corner >> 1) & 1, (corner >> 2) & 1];
         let mut w = 1.0f32;
@@ -95,7 +96,7 @@ pub fn sample_visible(
             cell[a] = (i0[a] + d[a]).min(n - 1) as u32;
         }
         if let Some((occ, start)) = from {
-            w *= occ.transmittance(start, cascade.cell_center(cell));
+            w *= occ.transmittance(start, cascade.cell_center(cell), steps);
         }
         let idx = cascade.cell_index(cell);
         for (colour, o) in out.iter_mut().enumerate() {

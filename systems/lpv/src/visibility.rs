@@ -15,15 +15,20 @@
 //!
 //! ```text
 //! a = p + ½·s₀·n                                (start half a finest cell off the surface, m)
-//! u(t) = g₀(a) + t·(g₀(c) − g₀(a)) + ½,         g₀(x) = x/s₀ − origin₀  (GV coordinates)
-//! K = max(1, ⌈2·‖g₀(c) − g₀(a)‖∞⌉) samples, t = i/K, i = 0..K−1 (at most half a GV cell
-//!     apart along each axis, so an axis-aligned wall's one-cell slab that the path crosses by
-//!     half a cell or more is never stepped over; one cell apart measured worse, below)
-//! T(p, c) = Π over the distinct GV cells ⌊u(t)⌋ inside the volume of (1 − clamp(c₀·b₀ + |c₁·b⃗·ω|, 0, 1))
+//! v(t) = g₀(a) + t·(g₀(c) − g₀(a)),             g₀(x) = x/s₀ − origin₀  (GV coordinates:
+//!                                                GV cell centres at whole numbers)
+//! K = 2·s_k/s₀ + 1 samples for a cascade of cell s_k, t = i/K, i = 0..K−1 (at most half a
+//!     GV cell apart on any path to a corner)
+//! T(p, c) = Π over the samples of (1 − clamp(c₀·b₀ + |c₁·b⃗·ω|, 0, 1)),  b = GV(v(t)) trilinear
 //! ```
 //!
-//! with `ω = (c − a)/‖c − a‖` and `b` the GV cell's blocking SH (the propagation's two-sided
-//! evaluation, `crate::propagate`). Samples outside the finest volume block nothing. The
+//! with `ω = (c − a)/‖c − a‖` and `b` the blocking SH interpolated between the eight nearest
+//! GV cells (the propagation's two-sided evaluation, `crate::propagate`; cells outside the
+//! volume count as empty). Trilinear and a fixed count keep `T` continuous in the receiver's
+//! position: the nearest GV cell and a count that followed the path's length (the first
+//! version) made a 1 mm camera step change the indirect term of the outside bench's courtyard
+//! by 14 % and of the thin-walled window room by 29 % (`bench.py --motion`; 0.10 % and 0.30 %
+//! without the test), since every receiver's paths jumped between cells. The
 //! weights of the eight corners become `w_c·T_c`. Renormalising them by `Σ w_c·T_c`, as DDGI
 //! does, was measured and is worse here: the visible corner cells of a coarse cascade inside a
 //! closed room hold light that leaked in through its propagation, and renormalising gives
@@ -59,39 +64,69 @@ impl Occluder<'_> {
         p + n * (0.5 * self.fine.cell_size)
     }
 
-    /// The transmittance `T(a, c)` of the module documentation, in [0, 1], from the start
-    /// point `a` to the world point `c` (a coarse cell's centre). Non-finite input gives 1.
-    pub fn transmittance(&self, a: Vec3, c: Vec3) -> f32 {
-        let ua = self.fine.grid_coords(a) + 0.5;
-        let d = self.fine.grid_coords(c) + 0.5 - ua;
+    /// The number of samples on a path to a corner of a cascade of cell `cell_size`:
+    /// `K = 2·s/s₀ + 1`, so that they lie at most half a finest cell apart on any path to one
+    /// of the eight corners (`‖Δu‖∞ ≤ s/s₀ + ½`). Fixed per cascade: a count that followed
+    /// the path's length would jump, and the transmittance with it, as the receiver moves.
+    pub fn samples(&self, cell_size: f32) -> u32 {
+        (2.0 * (cell_size / self.fine.cell_size)) as u32 + 1
+    }
+
+    /// The geometry volume's blocking SH at GV coordinates `v` (`g₀(x)`, GV cell centres at
+    /// whole numbers), trilinear between the eight nearest GV cells, those outside the volume
+    /// counting as empty; corners summed x fastest, then y, then z.
+    pub fn blocking_at(&self, v: Vec3) -> [f32; 4] {
+        let m = self.gv.resolution() as i64 + 1;
+        let f0 = v.floor();
+        let fr = v - f0;
+        let i0 = [f0.x as i64, f0.y as i64, f0.z as i64];
+        let mut b = [0.0f32; 4];
+        for corner in 0..8usize {
+            let d = [corner & 1, (corner >> 1) & 1, (corner >> 2) & 1];
+            let mut w = 1.0f32;
+            let mut cell = [0i64; 3];
+            for a in 0..3 {
+                w *= if d[a] == 1 { fr[a] } else { 1.0 - fr[a] };
+                cell[a] = i0[a] + d[a] as i64;
+            }
+            if cell.iter().any(|&c| c < 0 || c >= m) {
+                continue;
+            }
+            let g = self.gv.cell(self.gv.cell_index(
+                cell[0] as usize,
+                cell[1] as usize,
+                cell[2] as usize,
+            ));
+            for (o, g) in b.iter_mut().zip(g) {
+                *o += w * g;
+            }
+        }
+        b
+    }
+
+    /// The transmittance `T(a, c)` of the module documentation over `steps` samples
+    /// ([`Self::samples`]), in [0, 1], from the start point `a` to the world point `c` (a
+    /// corner cell's centre). Non-finite input gives 1.
+    pub fn transmittance(&self, a: Vec3, c: Vec3, steps: u32) -> f32 {
+        let va = self.fine.grid_coords(a);
+        let d = self.fine.grid_coords(c) - va;
         let w = c - a;
         let len = w.length();
-        if !(ua.is_finite() && d.is_finite() && len > 0.0 && len.is_finite()) {
+        if !(va.is_finite() && d.is_finite() && len > 0.0 && len.is_finite()) {
             return 1.0;
         }
         let dir = w / len;
         let y = sh::basis(dir);
-        let steps = (2.0 * d.abs().max_element()).ceil().max(1.0) as u32;
-        let m = (self.gv.resolution() + 1) as f32;
+        let m = self.gv.resolution() as f32;
         let mut t = 1.0f32;
-        let mut prev = usize::MAX;
         for i in 0..steps {
-            let u = ua + d * (i as f32 / steps as f32);
-            if !(u.min_element() >= 0.0 && u.max_element() < m) {
+            let v = va + d * (i as f32 / steps as f32);
+            if !(v.min_element() > -1.0 && v.max_element() < m + 1.0) {
                 continue;
             }
-            let f = u.floor();
-            let cell = self.gv.cell_index(f.x as usize, f.y as usize, f.z as usize);
-            if cell == prev {
-                continue;
-            }
-            prev = cell;
-            let b = self.gv.cell(cell);
+            let b = self.blocking_at(v);
             let l1 = b[1] * y[1] + b[2] * y[2] + b[3] * y[3];
             t *= 1.0 - (b[0] * y[0] + l1.abs()).clamp(0.0, 1.0);
-            if t == 0.0 {
-                break;
-            }
         }
         t
     }

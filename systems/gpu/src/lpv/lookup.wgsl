@@ -110,42 +110,52 @@ fn sample(k: u32, p: vec3<f32>) -> Sh3 {
 }
 
 // Visibility of a corner cell, the mirror of `eyelight_lpv::visibility::Occluder::transmittance`:
-// the product over the distinct finest-GV cells met on K = max(1, ⌈2‖Δu‖∞⌉) evenly spaced
-// samples from a (included) to c (excluded) of 1 − clamp(c₀·b₀ + |c₁·b⃗·ω|, 0, 1), with
-// ω = (c − a)/‖c − a‖; samples outside the volume block nothing.
-fn transmittance(a: vec3<f32>, c: vec3<f32>) -> f32 {
-    let ua = grid_coords(0u, a) + 0.5;
-    let d = grid_coords(0u, c) + 0.5 - ua;
+// the product over `steps` evenly spaced samples from a (included) to c (excluded) of
+// 1 − clamp(c₀·b₀ + |c₁·b⃗·ω|, 0, 1), with ω = (c − a)/‖c − a‖ and b the finest geometry volume
+// trilinear at the sample (GV cells outside the volume count as empty).
+fn gv_at(v: vec3<f32>) -> vec4<f32> {
+    let m = i32(grid.info.x) + 1;
+    let plane = u32(m * m * m);
+    let f0 = floor(v);
+    let fr = v - f0;
+    let i0 = vec3<i32>(f0);
+    var b = vec4<f32>(0.0);
+    for (var corner = 0u; corner < 8u; corner++) {
+        let d = vec3<u32>(corner & 1u, (corner >> 1u) & 1u, (corner >> 2u) & 1u);
+        var w = 1.0;
+        w *= select(1.0 - fr.x, fr.x, d.x == 1u);
+        w *= select(1.0 - fr.y, fr.y, d.y == 1u);
+        w *= select(1.0 - fr.z, fr.z, d.z == 1u);
+        let c = i0 + vec3<i32>(d);
+        if (any(c < vec3<i32>(0)) || any(c >= vec3<i32>(m))) {
+            continue;
+        }
+        let cell = u32((c.z * m + c.y) * m + c.x);
+        b += w * vec4<f32>(gv0[cell], gv0[cell + plane], gv0[cell + 2u * plane], gv0[cell + 3u * plane]);
+    }
+    return b;
+}
+
+fn transmittance(a: vec3<f32>, c: vec3<f32>, steps: u32) -> f32 {
+    let va = grid_coords(0u, a);
+    let d = grid_coords(0u, c) - va;
     let w = c - a;
     let len = length(w);
-    if (!(finite3(ua) && finite3(d) && len > 0.0 && finite(len))) {
+    if (!(finite3(va) && finite3(d) && len > 0.0 && finite(len))) {
         return 1.0;
     }
     let dir = w / len;
     let y = vec4<f32>(SH_C0, -SH_C1 * dir.y, SH_C1 * dir.z, -SH_C1 * dir.x);
-    let ad = abs(d);
-    let steps = u32(max(ceil(2.0 * max(max(ad.x, ad.y), ad.z)), 1.0));
-    let m = grid.info.x + 1u;
-    let mf = f32(m);
-    let plane = m * m * m;
+    let mf = f32(grid.info.x);
     var t = 1.0;
-    var prev = 0xffffffffu;
     for (var i = 0u; i < steps; i++) {
-        let u = ua + d * (f32(i) / f32(steps));
-        if (!(min(min(u.x, u.y), u.z) >= 0.0 && max(max(u.x, u.y), u.z) < mf)) {
+        let v = va + d * (f32(i) / f32(steps));
+        if (!(min(min(v.x, v.y), v.z) > -1.0 && max(max(v.x, v.y), v.z) < mf + 1.0)) {
             continue;
         }
-        let f = vec3<u32>(floor(u));
-        let cell = (f.z * m + f.y) * m + f.x;
-        if (cell == prev) {
-            continue;
-        }
-        prev = cell;
-        let l1 = gv0[cell + plane] * y.y + gv0[cell + 2u * plane] * y.z + gv0[cell + 3u * plane] * y.w;
-        t *= 1.0 - clamp(gv0[cell] * y.x + abs(l1), 0.0, 1.0);
-        if (t == 0.0) {
-            break;
-        }
+        let b = gv_at(v);
+        let l1 = b.y * y.y + b.z * y.z + b.w * y.w;
+        t *= 1.0 - clamp(b.x * y.x + abs(l1), 0.0, 1.0);
     }
     return t;
 }
@@ -166,6 +176,8 @@ fn sample_visible(k: u32, p: vec3<f32>, start: vec3<f32>) -> Sh3 {
     let fr = u - vec3<f32>(i0);
     let base = k * n * n * n;
     let c = grid.cascades[k];
+    // `Occluder::samples`: K = 2·s_k/s₀ + 1.
+    let steps = u32(2.0 * (c.w / grid.cascades[0].w)) + 1u;
     for (var corner = 0u; corner < 8u; corner++) {
         let d = vec3<u32>(corner & 1u, (corner >> 1u) & 1u, (corner >> 2u) & 1u);
         var w = 1.0;
@@ -174,7 +186,7 @@ fn sample_visible(k: u32, p: vec3<f32>, start: vec3<f32>) -> Sh3 {
         w *= select(1.0 - fr.z, fr.z, d.z == 1u);
         let cell3 = min(i0 + d, vec3<u32>(n - 1u));
         let centre = (c.xyz + vec3<f32>(cell3) + 0.5) * c.w;
-        w *= transmittance(start, centre);
+        w *= transmittance(start, centre, steps);
         let cell = (cell3.z * n + cell3.y) * n + cell3.x;
         let b = 3u * (base + cell);
         o.r = o.r + volumes[b] * w;
