@@ -62,9 +62,11 @@ pub fn sample(cascade: &Cascade, volume: &ShVolume, p: Vec3) -> [Sh4; 3] {
     sample_visible(cascade, volume, p, None)
 }
 
-/// [`sample`] with each corner's weight `w_c` multiplied by its visibility `T_c` from `from`
-/// (an [`Occluder`] and the receiver's start point, [`Occluder::start`]), not renormalised
-/// (see [`crate::visibility`]); with `None`, [`sample`].
+/// [`sample`] with each corner's weight `w_c` multiplied by its visibility from `from` (an
+/// [`Occluder`] and the receiver's start point, [`Occluder::start`]), `1 − w₀(p)·(1 − T_c)`
+/// with `w₀` the finest cascade's lookup weight ([`Cascade::weight`]: the test fades out with
+/// the finest cascade, whose geometry volume ends a few cells beyond), not renormalised (see
+/// [`crate::visibility`]); with `None`, [`sample`].
 pub fn sample_visible(
     cascade: &Cascade,
     volume: &ShVolume,
@@ -87,6 +89,7 @@ pub fn sample_visible(
     let fr = [u.x - i0[0] as f32, u.y - i0[1] as f32, u.z - i0[2] as f32];
     let mut out = [[0.0f32; 4]; 3];
     let steps = from.map_or(0, |(occ, _)| occ.samples(cascade.cell_size));
+    let fade = from.map_or(0.0, |(occ, _)| occ.fine.weight(p));
     for corner in 0..8usize {
         let d = [corner & 1, (corner >> 1) & 1, (corner >> 2) & 1];
         let mut w = 1.0f32;
@@ -96,7 +99,8 @@ pub fn sample_visible(
             cell[a] = (i0[a] + d[a]).min(n - 1) as u32;
         }
         if let Some((occ, start)) = from {
-            w *= occ.transmittance(start, cascade.cell_center(cell), steps);
+            let t = occ.transmittance(start, cascade.cell_center(cell), steps);
+            w *= 1.0 - fade * (1.0 - t);
         }
         let idx = cascade.cell_index(cell);
         for (colour, o) in out.iter_mut().enumerate() {

@@ -28,7 +28,11 @@
 //! position: the nearest GV cell and a count that followed the path's length (the first
 //! version) made a 1 mm camera step change the indirect term of the outside bench's courtyard
 //! by 14 % and of the thin-walled window room by 29 % (`bench.py --motion`; 0.10 % and 0.30 %
-//! without the test), since every receiver's paths jumped between cells. The
+//! without the test), since every receiver's paths jumped between cells. The finest
+//! geometry volume ends at the finest grid's border, which moves by a whole cell as the camera
+//! crosses a cell boundary; so the lookup fades the test out with the finest cascade's own
+//! weight, `w_c·(1 − w₀(p)·(1 − T))` (without the fade a 1 mm step across a boundary changed
+//! the `motion` test's room by 15 %). The
 //! weights of the eight corners become `w_c·T_c`. Renormalising them by `Σ w_c·T_c`, as DDGI
 //! does, was measured and is worse here: the visible corner cells of a coarse cascade inside a
 //! closed room hold light that leaked in through its propagation, and renormalising gives

@@ -160,8 +160,8 @@ fn transmittance(a: vec3<f32>, c: vec3<f32>, steps: u32) -> f32 {
     return t;
 }
 
-// `sample` with each corner's weight times its visibility from `start` (not renormalised):
-// `eyelight_lpv::sample_visible`.
+// `sample` with each corner's weight times its visibility from `start`, 1 − w₀(p)·(1 − T)
+// (not renormalised): `eyelight_lpv::sample_visible`.
 fn sample_visible(k: u32, p: vec3<f32>, start: vec3<f32>) -> Sh3 {
     var o = Sh3(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
     let n = grid.info.x;
@@ -178,6 +178,8 @@ fn sample_visible(k: u32, p: vec3<f32>, start: vec3<f32>) -> Sh3 {
     let c = grid.cascades[k];
     // `Occluder::samples`: K = 2·s_k/s₀ + 1.
     let steps = u32(2.0 * (c.w / grid.cascades[0].w)) + 1u;
+    // The test fades out with the finest cascade (whose geometry volume ends at its border).
+    let fade = weight(0u, p);
     for (var corner = 0u; corner < 8u; corner++) {
         let d = vec3<u32>(corner & 1u, (corner >> 1u) & 1u, (corner >> 2u) & 1u);
         var w = 1.0;
@@ -186,7 +188,7 @@ fn sample_visible(k: u32, p: vec3<f32>, start: vec3<f32>) -> Sh3 {
         w *= select(1.0 - fr.z, fr.z, d.z == 1u);
         let cell3 = min(i0 + d, vec3<u32>(n - 1u));
         let centre = (c.xyz + vec3<f32>(cell3) + 0.5) * c.w;
-        w *= transmittance(start, centre, steps);
+        w *= 1.0 - fade * (1.0 - transmittance(start, centre, steps));
         let cell = (cell3.z * n + cell3.y) * n + cell3.x;
         let b = 3u * (base + cell);
         o.r = o.r + volumes[b] * w;
