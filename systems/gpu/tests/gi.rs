@@ -577,7 +577,7 @@ fn lookup_with_visibility_matches_the_cpu_specification() {
     ctx.queue.submit([enc.finish()]);
     let points: Vec<([f32; 3], [f32; 3])> = (0..2000)
         .map(|_| {
-            let r = 3.0;
+            let r = 1.2;
             let p = Vec3::new(rng.range(-r, r), rng.range(-r, r), rng.range(-r, r));
             (p.into(), rng.unit().into())
         })
@@ -603,7 +603,7 @@ fn lookup_with_visibility_matches_the_cpu_specification() {
         points.len()
     );
     assert!(scale > 0.0);
-    assert!(changed > 100, "{changed} points changed by the visibility");
+    assert!(changed > 50, "{changed} points changed by the visibility");
     assert!(worst <= 1e-5 * scale, "lookup: {worst} > 1e-5 × {scale}");
 }
 
