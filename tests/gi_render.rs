@@ -27,9 +27,10 @@
 //!   2026-12-25 when the lookup weighted its corner cells by their visibility through the
 //!   finest geometry volume and the propagation's first step became occluded (docs/gi.md,
 //!   "Light through walls thinner than a cell"; RMS of log luminance against the old goldens
-//!   0.06 (cloister) to 0.60 (cornell), most of it in pixels lit only indirectly; against the
-//!   path tracer's one bounce, 80×60, 16 spp, the Cornell box's block error went 0.337 → 0.328
-//!   and the atrium's 0.265 → 0.286).
+//!   0.33 (bedroom) to 0.70 (atrium), 2.7 for the corridor, whose leak is gone, most of it in
+//!   pixels lit only indirectly; against the path tracer's one bounce, 80×60, 16 spp, the
+//!   block error went 5.77 → 0.494 (corridor), 0.337 → 0.328 (Cornell box), 0.265 → 0.305
+//!   (atrium)).
 
 use std::path::{Path, PathBuf};
 

@@ -32,14 +32,13 @@
 //! geometry volume ends at the finest grid's border, which moves by a whole cell as the camera
 //! crosses a cell boundary; so the lookup fades the test out with the finest cascade's own
 //! weight, `w_c·(1 − w₀(p)·(1 − T))` (without the fade a 1 mm step across a boundary changed
-//! the `motion` test's room by 15 %). The
-//! weights of the eight corners become `w_c·T_c`. Renormalising them by `Σ w_c·T_c`, as DDGI
+//! the `motion` test's room by 15 %). The weights of the eight corners become
+//! `w_c·(1 − w₀·(1 − T_c))`, not renormalised. Renormalising them by `Σ w_c·T_c`, as DDGI
 //! does, was measured and is worse here: the visible corner cells of a coarse cascade inside a
 //! closed room hold light that leaked in through its propagation, and renormalising gives
 //! them the weight of the occluded ones (outside bench, `window_room_thin`, LPV against one
-//! bounce: 9.75 before, 10.88 renormalised, 6.07 not, with samples one GV cell apart; half
-//! a cell apart and the propagation's first step occluded: 4.21; docs/gi.md). In free space
-//! `T = 1` and the lookup is the plain trilinear one. A corner behind the receiver's own
+//! bounce: 9.75 before, 10.88 renormalised, 6.07 not, with the first version's nearest-cell
+//! samples; docs/gi.md). In free space `T = 1` and the lookup is the plain trilinear one. A corner behind the receiver's own
 //! surface lies beyond that surface's GV cell, so the same test drops it (the receiver-side
 //! test). The lookup applies it to every cascade, the finest included (whose corners beyond a
 //! zero-thickness wall hold the light of the other side).
@@ -61,9 +60,10 @@ pub struct Occluder<'a> {
 
 impl Occluder<'_> {
     /// The start of the receiver's paths: `p + ½·s₀·n` (m). Measured on the outside bench
-    /// (LPV against one bounce, thin / thick window room / two rooms and a door): `s₀` 4.21 /
-    /// 0.648 / 0.758, `½·s₀` 3.49 / 0.591 / 0.755, `¼·s₀` 3.39 / 0.594 / 0.788, `0` 3.40 /
-    /// 0.593 / 0.784; `½·s₀` hurts the scene with an opening least.
+    /// with the first, nearest-cell version of the test (LPV against one bounce, thin / thick
+    /// window room / two rooms and a door): `s₀` 4.21 / 0.648 / 0.758, `½·s₀` 3.49 / 0.591 /
+    /// 0.755, `¼·s₀` 3.39 / 0.594 / 0.788, `0` 3.40 / 0.593 / 0.784; `½·s₀` hurts the scene
+    /// with an opening least.
     pub fn start(&self, p: Vec3, n: Vec3) -> Vec3 {
         p + n * (0.5 * self.fine.cell_size)
     }
