@@ -23,7 +23,14 @@
 //!   volume from the scene's surface samples (was the RSMs and the camera G-buffer), the
 //!   cascade blending centred on the camera, and the blocking gain 4/3. The cloister's
 //!   re-minted on 2026-12-25, when directional lights got cascaded shadow maps (its sun's
-//!   shadows are sharper; the other scenes' frames did not change).
+//!   shadows are sharper; the other scenes' frames did not change). All re-minted on
+//!   2026-12-25 when the lookup weighted its corner cells by their visibility through the
+//!   finest geometry volume and the propagation's first step became occluded (docs/gi.md,
+//!   "Light through walls thinner than a cell"; RMS of log luminance against the old goldens
+//!   0.33 (bedroom) to 0.70 (atrium), 2.7 for the corridor, whose leak is gone, most of it in
+//!   pixels lit only indirectly; against the path tracer's one bounce, 80×60, 16 spp, the
+//!   block error went 5.77 → 0.494 (corridor), 0.337 → 0.328 (Cornell box), 0.265 → 0.305
+//!   (atrium)).
 
 use std::path::{Path, PathBuf};
 

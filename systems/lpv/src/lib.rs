@@ -10,7 +10,9 @@
 //!    sources into one cascade each; [`inject_geometry`] builds each cascade's geometry volume
 //!    from the RSMs and the camera's G-buffer ([`inject`]).
 //! 3. [`propagate()`] runs the iterations and returns the accumulated volumes ([`mod@propagate`]).
-//! 4. [`indirect_irradiance`] reads the irradiance at a surface point ([`lookup`]).
+//! 4. [`indirect_irradiance`] reads the irradiance at a surface point ([`lookup`]); with the
+//!    finest geometry volume, [`indirect_irradiance_occluded`] weights the cells it reads by
+//!    their visibility ([`visibility`]), as [`Lpv::irradiance`] does.
 //!
 //! [`Lpv::build`] does all four for plain inputs. Everything is deterministic and the same bits
 //! for any thread count (rayon over fixed z-slabs of a gather, sums in input order), and uses
@@ -41,6 +43,7 @@ pub mod propagate;
 pub mod sh;
 pub mod surface;
 pub mod synthetic;
+pub mod visibility;
 pub mod volume;
 
 pub use error::LpvError;
@@ -49,7 +52,10 @@ pub use inject::{
     blocking_potential, inject_flux_sources, inject_geometry, inject_vpls, orthographic_texel_area,
     perspective_texel_area, FluxSource, InjectReport, RsmTexel, Surfel,
 };
-pub use lookup::{cascade_irradiance, eye_irradiance, indirect_irradiance, sample, LookupOptions};
+pub use lookup::{
+    cascade_irradiance, eye_irradiance, indirect_irradiance, indirect_irradiance_occluded, sample,
+    LookupOptions,
+};
 pub use propagate::{propagate, propagate_step, FaceBlocking, PropagationOptions, Propagator};
 pub use surface::{sample_triangles, SurfaceSamples};
 pub use volume::{GeometryVolume, ShVolume};
@@ -81,6 +87,9 @@ pub struct Lpv {
     pub vpl_report: InjectReport,
     /// What the point-source injection did.
     pub source_report: InjectReport,
+    /// The finest cascade's geometry volume, when occlusion was on and there was geometry
+    /// (the lookup's visibility of coarse cells, [`indirect_irradiance_occluded`]).
+    pub fine_geometry: Option<GeometryVolume>,
 }
 
 impl Lpv {
@@ -111,6 +120,7 @@ impl Lpv {
             volumes,
             vpl_report,
             source_report,
+            fine_geometry: geometry.and_then(|g| g.into_iter().next()),
         })
     }
 
@@ -123,6 +133,13 @@ impl Lpv {
         n: Vec3,
         options: &LookupOptions,
     ) -> Result<[f32; 3], LpvError> {
-        indirect_irradiance(&self.cascades, &self.volumes, p, n, options)
+        indirect_irradiance_occluded(
+            &self.cascades,
+            &self.volumes,
+            self.fine_geometry.as_ref(),
+            p,
+            n,
+            options,
+        )
     }
 }

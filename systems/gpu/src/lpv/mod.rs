@@ -7,7 +7,7 @@
 //! (`propagate.wgsl`): one invocation per destination cell reads its six axial neighbours in
 //! the fixed order `+x, −x, +y, −y, +z, −z` through five faces each (`Δω_front = 0.4006697`
 //! sr, `Δω_side = 0.4234314` sr), clamps each face's source intensity at 0 when asked, and from
-//! the second step on attenuates it by the face transmittance
+//! on every step (the first included) attenuates it by the face transmittance
 //! `1 − clamp(c₀·b₀ + |c₁·g_b·ω_f|, 0, 1)` of the geometry volume interpolated at the shared
 //! face. No atomics: reruns on one adapter give the same bits.
 //!
@@ -462,7 +462,7 @@ impl LpvPropagationPass {
 
     /// Records the propagation of every cascade's uploaded volume into `enc`: the injected
     /// volume is copied into the first ping-pong buffer and the accumulator, then
-    /// `options.iterations` steps run per cascade (occlusion from the second step on, when
+    /// `options.iterations` steps run per cascade (occlusion on every step, when
     /// `options.occlusion` and the cascade's geometry volume blocks anything). The
     /// accumulated volumes are then in [`Self::accumulator`]. Errors on an iteration count
     /// outside `0..=64`.
@@ -529,7 +529,7 @@ impl LpvPropagationPass {
             pass.dispatch_workgroups(invocations.div_ceil(64), 1, 1);
         }
         let occluded = |k: usize| {
-            on(k) && options.occlusion && self.cascades[k].has_geometry && options.iterations > 1
+            on(k) && options.occlusion && self.cascades[k].has_geometry && options.iterations > 0
         };
         // The geometry volumes into their textures, for the cascades whose later steps are
         // occluded.
@@ -547,7 +547,8 @@ impl LpvPropagationPass {
                 if !on(k) {
                     continue;
                 }
-                let occlude = i > 1 && occluded(k);
+                // Every step is occluded, the first included (eyelight_lpv::propagate).
+                let occlude = occluded(k);
                 pass.set_pipeline(&self.steps[occlude as usize][kind]);
                 pass.set_bind_group(0, &c.steps[from][sum], &[]);
                 dispatch(&mut pass, c.n);
@@ -595,6 +596,12 @@ impl LpvPropagationPass {
     /// COPY_DST`).
     pub fn geometry_buffer(&self, cascade: usize) -> Option<&wgpu::Buffer> {
         self.cascades.get(cascade).map(|c| &c.gv)
+    }
+
+    /// Whether cascade `cascade`'s geometry volume is in use and blocks anything (false for a
+    /// cascade that does not exist).
+    pub fn has_geometry(&self, cascade: usize) -> bool {
+        self.cascades.get(cascade).is_some_and(|c| c.has_geometry)
     }
 
     /// Whether [`Self::encode`] applies the geometry volumes (set after the GPU injection

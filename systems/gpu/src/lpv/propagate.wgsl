@@ -26,7 +26,7 @@
 // f32 expressions as the CPU specification, so only the order of evaluation on the device (and
 // any fused multiply-add it forms) can differ from it.
 
-// 1: attenuate by the face transmittances (never the first step).
+// 1: attenuate by the face transmittances (every step, the first included).
 override OCCLUDE: bool = false;
 // 0: write the light only. 1: also the sum (acc_in + own source) + light to `acc_out`.
 // 2: the last step, (acc_in + own source) + light into `acc`. 3: the last step, acc_in + light
