@@ -526,8 +526,14 @@ fn timing_prints_the_operator_and_the_io_of_the_command() {
         it.position(|w| w == key).expect(key);
         it.next().unwrap().parse().unwrap()
     };
-    let op = err.lines().find(|l| l.starts_with("timing: op")).expect("op line");
-    let io = err.lines().find(|l| l.starts_with("timing: io")).expect("io line");
+    let op = err
+        .lines()
+        .find(|l| l.starts_with("timing: op"))
+        .expect("op line");
+    let io = err
+        .lines()
+        .find(|l| l.starts_with("timing: io"))
+        .expect("io line");
     let (runs_min, read, write, whole) = (
         field(op, "min_ms"),
         field(io, "read_ms"),

@@ -543,7 +543,9 @@ impl Eye {
     /// adapts every frame it presents).
     pub fn set_frozen(&mut self, frozen: bool) -> Result<()> {
         if frozen && self.gpu.is_some() {
-            anyhow::bail!("freezing adaptation: an eye on the GPU adapts every frame (--visual cpu freezes)");
+            anyhow::bail!(
+                "freezing adaptation: an eye on the GPU adapts every frame (--visual cpu freezes)"
+            );
         }
         self.frozen = frozen;
         Ok(())

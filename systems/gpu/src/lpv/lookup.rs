@@ -15,8 +15,8 @@ use super::MAX_CASCADES;
 use crate::context::new_buffer;
 use crate::context::{GpuContext, GpuError};
 use crate::direct::pipeline::{
-    buffer_group, compute_pipeline, layouts, shader, storage_entry, texture_entry,
-    texture_entry_dim, uniform_entry,
+    compute_pipeline, layouts, shader, storage_entry, texture_entry, texture_entry_dim,
+    uniform_entry,
 };
 use crate::direct::DirectRenderer;
 use bytemuck::{Pod, Zeroable};
