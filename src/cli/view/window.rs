@@ -1,6 +1,6 @@
 //! The viewer's window (winit, X11) and its presentation: the display frame
 //! of the last tick uploaded to a texture and drawn over the whole surface
-//! (a full-screen triangle, `view_blit.wgsl`) by the renderer's own device.
+//! (a full-screen triangle, `eyelight_gpu_core::BLIT_WGSL`) by the renderer's own device.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -21,7 +21,7 @@ use super::script::{Event, InputScript, Key};
 use super::{hud, Screenshot, Session, TickClock};
 
 /// The blit's shader.
-pub const BLIT_WGSL: &str = include_str!("view_blit.wgsl");
+pub const BLIT_WGSL: &str = eyelight_gpu_core::BLIT_WGSL;
 
 /// What the window is asked to do.
 pub struct Options {

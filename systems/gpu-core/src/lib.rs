@@ -22,4 +22,12 @@ pub use stats::{GpuLuminanceStats, LuminanceStatsPass};
 pub use wgpu;
 
 /// Every WGSL source of the crate, by file name, for validation.
-pub const SHADERS: &[(&str, &str)] = &[("stats/luminance.wgsl", stats::SHADER)];
+pub const SHADERS: &[(&str, &str)] = &[
+    ("stats/luminance.wgsl", stats::SHADER),
+    ("blit.wgsl", BLIT_WGSL),
+];
+
+/// A render pipeline's shader that draws a frame texture over a whole surface with one
+/// triangle covering clip space (`vs`, `fs`; binding 0 the texture, 1 its sampler): how a
+/// host shows frames in a window (`eyelight view`).
+pub const BLIT_WGSL: &str = include_str!("blit.wgsl");

@@ -1,4 +1,4 @@
-// `eyelight view`: the display frame drawn over the whole surface by one
+// A frame texture drawn (the window of `eyelight view`) over the whole surface by one
 // triangle that covers clip space (vertices (-1, 1), (3, 1), (-1, -3)).
 
 @group(0) @binding(0) var frame: texture_2d<f32>;
