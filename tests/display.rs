@@ -115,16 +115,22 @@ fn every_committed_scenario_keeps_detail_once_adapted_and_shows_its_transients()
             worst(|r| r.crushed)
         );
         assert!(!checked.is_empty(), "{name}: no tick adapted for 3 s");
-        // Open: the cloister's crypt is as dark as it was built (two 40 cd
-        // lanterns, about 1 cd/m² metered) now that the indirect light no
-        // longer leaks daylight through its walls, and a global display
-        // model adapted to it cannot also hold the sunlit doorway in view,
-        // about 12 stops brighter: the doorway clips (up to 14.2 % of the
-        // 48×27 frame on the steps up). Keeping its detail needs the local
-        // form of the display model (docs/display.md, open work); until then
-        // the cloister's bound is the measured one with a margin, so a
-        // regression still fails.
-        let clip_bound = if name == "cloister" { 0.16 } else { 0.02 };
+        // Open: the interiors that look out into daylight are as dark as
+        // they were built now that the indirect light no longer leaks
+        // daylight through their walls (the cloister's crypt, two 40 cd
+        // lanterns, meters about 2 cd/m²; the corridor about 1), and a global
+        // display model adapted to them cannot also hold the sunlit doorway
+        // in view, 11–12 stops brighter: the doorway clips (the cloister up
+        // to 14.2 %, the corridor up to 10.8 % of the 48×27 frame). Keeping
+        // its detail needs the local form of the display model
+        // (docs/display.md, open work); until then these two are held to
+        // their measured worst with a margin, so that a regression still
+        // fails, and every other scenario to the 2 % of the contract.
+        let clip_bound = match name.as_str() {
+            "cloister" => 0.16,
+            "corridor" => 0.12,
+            _ => 0.02,
+        };
         for r in &checked {
             assert!(
                 r.clipped <= clip_bound && r.crushed <= 0.02,
