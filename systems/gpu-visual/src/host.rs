@@ -386,16 +386,8 @@ impl VisualSystem {
                     },
                 ],
             });
-            let pl = d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("load"),
-                bind_group_layouts: &[Some(&load_layout)],
-                immediate_size: 0,
-            });
-            let module = d.create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some("load.wgsl"),
-                source: wgpu::ShaderSource::Wgsl(LOAD_SHADER.into()),
-            });
-            let load_pipeline = super::compute_pipeline(d, &pl, &module, "load");
+            let load_pipeline =
+                super::pipeline_from_source(d, &load_layout, "load.wgsl", LOAD_SHADER, "load");
             let present = settings.target_format.map(|format| {
                 let layout = super::layout_for(
                     d,
@@ -995,16 +987,8 @@ impl MaskPass {
                 "mask",
                 &[Slot::Uniform, Slot::Read, Slot::Read, Slot::Write],
             );
-            let pl = d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("mask"),
-                bind_group_layouts: &[Some(&layout)],
-                immediate_size: 0,
-            });
-            let module = d.create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some("mask.wgsl"),
-                source: wgpu::ShaderSource::Wgsl(MASK_SHADER.into()),
-            });
-            let pipeline = super::compute_pipeline(d, &pl, &module, "mask");
+            let pipeline =
+                super::pipeline_from_source(d, &layout, "mask.wgsl", MASK_SHADER, "mask");
             let group = super::bind_buffers(d, &layout, "mask", &[size, input, &bits, &masked]);
             (bits, masked, group, pipeline)
         })?;
@@ -1074,16 +1058,8 @@ impl DarkPass {
                 "dark",
                 &[Slot::Uniform, Slot::Read, Slot::Read, Slot::Write],
             );
-            let pl = d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("dark"),
-                bind_group_layouts: &[Some(&layout)],
-                immediate_size: 0,
-            });
-            let module = d.create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some("dark.wgsl"),
-                source: wgpu::ShaderSource::Wgsl(DARK_SHADER.into()),
-            });
-            let pipeline = super::compute_pipeline(d, &pl, &module, "dark");
+            let pipeline =
+                super::pipeline_from_source(d, &layout, "dark.wgsl", DARK_SHADER, "dark");
             let group = super::bind_buffers(d, &layout, "dark", &[&params, input, display, &count]);
             DarkPass {
                 params,

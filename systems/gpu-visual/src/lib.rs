@@ -105,6 +105,24 @@ pub(crate) fn compute_pipeline(
     eyelight_gpu_core::pipeline::compute_pipeline(d, entry, layout, module, entry)
 }
 
+/// The compute pipeline of `entry` in the WGSL `source` (module label
+/// `name`) over the one bind-group layout `layout`.
+pub(crate) fn pipeline_from_source(
+    d: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    name: &str,
+    source: &str,
+    entry: &str,
+) -> wgpu::ComputePipeline {
+    let pl = d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(entry),
+        bind_group_layouts: &[Some(layout)],
+        immediate_size: 0,
+    });
+    let module = eyelight_gpu_core::pipeline::shader(d, name, source);
+    compute_pipeline(d, &pl, &module, entry)
+}
+
 /// A bind group of whole buffers at bindings `0..buffers.len()`
 /// ([`eyelight_gpu_core::pipeline::buffer_group`]).
 pub(crate) fn bind_buffers(
