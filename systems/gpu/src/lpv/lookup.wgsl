@@ -307,26 +307,14 @@ fn lookup_points(@builtin(global_invocation_id) id: vec3<u32>) {
     out[3u * id.x + 2u] = e.b;
 }
 
-@compute @workgroup_size(8, 8, 1)
-fn compose(@builtin(global_invocation_id) id: vec3<u32>) {
-    let w = view.size.x;
-    let h = view.size.y;
-    if (id.x >= w || id.y >= h) {
-        return;
-    }
-    let px = vec2<i32>(id.xy);
-    let i = id.y * w + id.x;
-    let m = textureLoad(g_material, px, 0).x;
+// Pixel `px`'s indirect radiance `albedo·E/π` from its irradiance `e` (black where `lit` is
+// false: no surface) into `indirect` and added to `hdr`; the irradiance added to `surface_e`
+// when the frame asks for it (`view.sky.w`).
+fn store_indirect(px: vec2<u32>, lit: bool, e: vec3<f32>) {
+    let i = px.y * view.size.x + px.x;
     var l = vec3<f32>(0.0);
-    if (m > 0u) {
-        let depth = textureLoad(g_depth, px, 0);
-        // direct/position.wgsl: the shading's reconstruction of the same pixel.
-        let p = gbuffer_point(
-            view.eye, view.forward, view.right.xyz, view.up.xyz, view.size.xy, id.xy, depth,
-        ).p;
-        let n = normalize(textureLoad(g_normal, px, 0).xyz);
-        let albedo = textureLoad(g_albedo, px, 0).rgb;
-        let e = irradiance(p, n);
+    if (lit) {
+        let albedo = textureLoad(g_albedo, vec2<i32>(px), 0).rgb;
         l = albedo * e / PI;
         if (view.sky.w > 0.5) {
             surface_e[3u * i] += e.r;
@@ -340,6 +328,19 @@ fn compose(@builtin(global_invocation_id) id: vec3<u32>) {
     hdr[3u * i] += l.r;
     hdr[3u * i + 1u] += l.g;
     hdr[3u * i + 2u] += l.b;
+}
+
+@compute @workgroup_size(8, 8, 1)
+fn compose(@builtin(global_invocation_id) id: vec3<u32>) {
+    if (id.x >= view.size.x || id.y >= view.size.y) {
+        return;
+    }
+    let s = surface(id.xy);
+    var e = vec3<f32>(0.0);
+    if (s.p.w > 0.0) {
+        e = irradiance(s.p.xyz, s.n);
+    }
+    store_indirect(id.xy, s.p.w > 0.0, e);
 }
 
 // The indirect irradiance at the eye over the hemisphere around the view
@@ -420,12 +421,9 @@ fn compose_half(@builtin(global_invocation_id) id: vec3<u32>) {
     if (id.x >= w || id.y >= h) {
         return;
     }
-    let i = id.y * w + id.x;
     let s = surface(id.xy);
-    var l = vec3<f32>(0.0);
+    var e = vec3<f32>(0.0);
     if (s.p.w > 0.0) {
-        let albedo = textureLoad(g_albedo, vec2<i32>(id.xy), 0).rgb;
-        var e = vec3<f32>(0.0);
         let c0 = id.xy / 2u;
         let odd = id.xy % 2u;
         if (odd.x == 0u && odd.y == 0u) {
@@ -453,17 +451,6 @@ fn compose_half(@builtin(global_invocation_id) id: vec3<u32>) {
                 e = irradiance(s.p.xyz, s.n);
             }
         }
-        l = albedo * e / PI;
-        if (view.sky.w > 0.5) {
-            surface_e[3u * i] += e.r;
-            surface_e[3u * i + 1u] += e.g;
-            surface_e[3u * i + 2u] += e.b;
-        }
     }
-    indirect[3u * i] = l.r;
-    indirect[3u * i + 1u] = l.g;
-    indirect[3u * i + 2u] = l.b;
-    hdr[3u * i] += l.r;
-    hdr[3u * i + 1u] += l.g;
-    hdr[3u * i + 2u] += l.b;
+    store_indirect(id.xy, s.p.w > 0.0, e);
 }
